@@ -1,0 +1,38 @@
+# The `silo` command: a thin layer over the libraries (parameters, output files, CLI).
+
+# The reference deck is compiled into the binary so that `silo dem` runs without any file.
+set(SILO_DEFAULT_CASE ${PROJECT_SOURCE_DIR}/cases/reference/soy12_d40_reduced.prm)
+file(READ ${SILO_DEFAULT_CASE} SILO_DEFAULT_CASE_TEXT)
+configure_file(src/embedded_default_case.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_case.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SILO_DEFAULT_CASE})
+
+find_package(Git QUIET)
+set(SILO_GIT_COMMIT "unknown")
+if(GIT_FOUND)
+  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
+                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE SILO_GIT_COMMIT
+                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(NOT SILO_GIT_COMMIT)
+    set(SILO_GIT_COMMIT "unknown")
+  endif()
+endif()
+configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+
+add_library(silo_app STATIC
+  src/parameters.cpp
+  src/output_directory.cpp
+  src/csv_writer.cpp
+  src/manifest.cpp
+  src/particle_vtk_writer.cpp
+  src/dem_driver.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_case.cpp
+  ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+target_include_directories(silo_app PUBLIC include)
+target_link_libraries(silo_app
+  PUBLIC silo_dem silo_geometry nlohmann_json::nlohmann_json
+  PRIVATE silo_dealii VTK::CommonCore VTK::CommonDataModel VTK::IOXML silo_warnings)
+vtk_module_autoinit(TARGETS silo_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
+
+add_executable(silo src/main.cpp)
+target_link_libraries(silo PRIVATE silo_app CLI11::CLI11 silo_warnings)
+set_target_properties(silo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -1,0 +1,44 @@
+// `silo dem`: builds the DEM system of a silo case and runs the lab procedure on it, writing the
+// outputs (manifest.json, load_cell.csv, summary.json, particles/*.vtp + particles.pvd).
+#pragma once
+
+#include "silo/app/parameters.hpp"
+#include "silo/dem/silo_discharge.hpp"
+#include "silo/dem/simulation.hpp"
+#include "silo/geometry/silo_geometry.hpp"
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+namespace silo::app {
+
+struct DemRunOptions {
+  std::filesystem::path output_directory;
+  bool force = false;
+  std::string command_line;
+};
+
+/// The silo's geometry as the case describes it (the hopper angle converted to the to-horizontal
+/// convention).
+geometry::SiloGeometry silo_geometry(const CaseParameters& params);
+
+/// A ready DEM system for the case: materials (with the stiffness reduction, if any), the bean
+/// shape, the wall mesh and the closed gate. Everything that can fail on input fails here, before
+/// any output is written.
+struct SiloDemModel {
+  std::unique_ptr<dem::Simulation> simulation;
+  geometry::SiloGeometry geometry;
+  int bean_shape = -1;
+  int silo_wall = -1;
+  int gate_wall = -1;
+  dem::SiloDischargeSettings procedure;
+  std::string stiffness_note;  ///< what the stiffness reduction did, for the log and the manifest
+};
+SiloDemModel build_silo_dem_model(const CaseParameters& params);
+
+/// Runs the case; returns the process exit code (0 on success, also when the silo jammed: a jam
+/// is a result, not an error).
+int run_dem_case(const CaseParameters& params, const DemRunOptions& options);
+
+}  // namespace silo::app

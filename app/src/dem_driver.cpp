@@ -1,0 +1,239 @@
+#include "silo/app/dem_driver.hpp"
+
+#include "silo/app/csv_writer.hpp"
+#include "silo/app/manifest.hpp"
+#include "silo/app/output_directory.hpp"
+#include "silo/app/particle_vtk_writer.hpp"
+#include "silo/dem/surface_triangulation.hpp"
+#include "silo/geometry/wall_mesh.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+namespace silo::app {
+
+geometry::SiloGeometry silo_geometry(const CaseParameters& params) {
+  const auto& g = params.geometry;
+  geometry::SiloGeometry geo;
+  geo.barrel_inner_diameter_m = g.barrel_inner_diameter_m;
+  geo.barrel_height_m = g.barrel_height_m;
+  geo.hopper_angle_to_horizontal_deg = g.hopper_angle_convention == "half-angle from vertical"
+                                           ? geometry::angle_to_horizontal_from_half_angle_deg(g.hopper_angle_deg)
+                                           : g.hopper_angle_deg;
+  geo.orifice_diameter_m = g.orifice_diameter_m;
+  geo.barrel_wall_thickness_m = g.barrel_wall_thickness_m;
+  geo.hopper_wall_thickness_m = g.hopper_wall_thickness_m;
+  geometry::validate(geo);
+  return geo;
+}
+
+SiloDemModel build_silo_dem_model(const CaseParameters& params) {
+  SiloDemModel model;
+  model.geometry = silo_geometry(params);
+  const auto& geo = model.geometry;
+  const auto& bean = params.bean;
+
+  // The wall surface first: a bad STL must fail before anything is written.
+  dem::SurfaceTriangulation wall_surface;
+  if (params.geometry.wall_mesh == "generated") {
+    geometry::WallMeshResolution resolution;
+    resolution.circumferential_segments = params.geometry.circumferential_segments;
+    wall_surface = geometry::generate_wall_mesh(geo, resolution);
+  } else {
+    wall_surface = dem::read_stl(params.geometry.wall_mesh, params.geometry.wall_mesh_length_unit_m);
+  }
+
+  dem::SimulationSettings settings;
+  settings.time_step_s = params.integration.time_step_s;
+  settings.gravity_m_s2 = dem::Vec3(0.0, 0.0, -params.integration.gravity_m_s2);
+  settings.rolling_resistance = dem::rolling_model_from_string(params.contact_model.rolling_resistance);
+  settings.rolling_damping_ratio = params.contact_model.rolling_damping_ratio;
+  const double r_box = geo.barrel_radius_m() + 0.02;
+  const double removal_z = -0.1;
+  settings.domain_min_m = dem::Vec3(-r_box, -r_box, removal_z - 0.02);
+  settings.domain_max_m = dem::Vec3(r_box, r_box, geo.top_z_m() + 0.1);
+
+  // Stiffness reduction: an explicit, logged choice (REFERENCE.md: flow rates agree within 1 %).
+  double youngs = bean.youngs_modulus_Pa;
+  if (params.integration.reduced_youngs_modulus_Pa > 0.0) {
+    youngs = params.integration.reduced_youngs_modulus_Pa;
+    std::ostringstream note;
+    note << "stiffness reduction: bean Young's modulus " << youngs << " Pa instead of the measured "
+         << bean.youngs_modulus_Pa << " Pa (factor " << bean.youngs_modulus_Pa / youngs << ")";
+    model.stiffness_note = note.str();
+  } else {
+    model.stiffness_note = "no stiffness reduction: measured Young's modulus";
+  }
+  settings.skin_m = params.integration.skin_fraction *
+                    (bean.shape == "clump" ? std::sqrt(bean.width_m * bean.thickness_m) : bean.diameter_m);
+  model.simulation = std::make_unique<dem::Simulation>(settings);
+  dem::Simulation& sim = *model.simulation;
+  sim.set_logger([](const std::string& line) { std::cerr << "silo: " << line << "\n"; });
+
+  std::ostringstream bean_name;
+  bean_name << "soybean " << bean.moisture_content_pct << " %";
+  const int m_bean = sim.add_material({bean_name.str(), bean.density_kg_m3, youngs, bean.poisson_ratio});
+  const auto& wm = params.wall_material;
+  const int m_wall = sim.add_material({"acrylic wall", wm.density_kg_m3, wm.youngs_modulus_Pa, wm.poisson_ratio});
+  sim.set_interaction(m_bean, m_bean,
+                      {params.particle_particle.restitution, params.particle_particle.friction,
+                       params.particle_particle.rolling_friction});
+  sim.set_interaction(m_bean, m_wall,
+                      {params.particle_wall.restitution, params.particle_wall.friction,
+                       params.particle_wall.rolling_friction});
+
+  model.bean_shape = sim.add_shape(
+      bean.shape == "clump"
+          ? dem::make_three_sphere_bean(bean.length_m, bean.width_m, bean.thickness_m, bean.density_kg_m3, m_bean)
+          : dem::make_sphere_shape(bean.diameter_m, bean.density_kg_m3, m_bean, "soybean"));
+  model.silo_wall = sim.add_wall(dem::TriangleMeshWall("silo wall", wall_surface, m_wall));
+  model.gate_wall = sim.add_wall(dem::TriangleMeshWall("gate", geometry::generate_gate_mesh(geo, 0.0), m_wall));
+
+  // The procedure.
+  const auto& proc = params.procedure;
+  auto& p = model.procedure;
+  const double bounding = sim.shape(model.bean_shape).bounding_radius_m;
+  p.fill.region.radius_m = std::max(0.0, geo.barrel_radius_m() - bounding - 0.001);
+  p.fill.region.z_min_m = geo.top_z_m() + bounding;
+  p.fill.region.z_max_m = geo.top_z_m() + bounding + 0.05;
+  p.fill.rate_per_s = proc.insertion_rate_per_s;
+  p.fill.target_count = proc.fill_count;
+  p.fill.target_mass_kg = proc.fill_mass_kg;
+  p.fill.seed = params.run.seed;
+  p.fill.initial_velocity_m_s = dem::Vec3(0.0, 0.0, -1.0);
+  p.settle_kinetic_energy_J = proc.settle_kinetic_energy_J;
+  p.max_settle_time_s = proc.max_settle_time_s;
+  p.rest_time_s = proc.rest_time_s;
+  p.gate = proc.gate == "vanish" ? dem::GateOpening::vanish : dem::GateOpening::slide;
+  p.gate_speed_m_s = proc.gate_speed_m_s;
+  p.gate_travel_m = 1.5 * geo.orifice_diameter_m + 0.01;
+  p.orifice_radius_m = geo.orifice_radius_m();
+  p.removal_z_m = removal_z;
+  p.max_discharge_time_s = proc.max_discharge_time_s;
+  p.jam_time_s = proc.jam_time_s;
+  p.empty_fraction = proc.empty_fraction;
+  p.load_cell_interval_s = params.output.load_cell_interval_s;
+  p.snapshot_interval_s = params.output.snapshot_interval_s;
+  p.progress_interval_s = params.run.progress_interval_s;
+  return model;
+}
+
+namespace {
+
+ParticleSnapshot snapshot_of(const dem::Simulation& sim) {
+  ParticleSnapshot snap;
+  snap.time_s = sim.time_s();
+  const std::size_t n = sim.num_spheres();
+  snap.position_m.resize(n);
+  snap.velocity_m_s.resize(n);
+  snap.radius_m.resize(n);
+  snap.body_id.resize(n);
+  snap.material.resize(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    const auto& x = sim.sphere_position(s);
+    const auto& v = sim.sphere_velocity(s);
+    snap.position_m[s] = {x.x(), x.y(), x.z()};
+    snap.velocity_m_s[s] = {v.x(), v.y(), v.z()};
+    snap.radius_m[s] = sim.sphere_radius(s);
+    snap.body_id[s] = sim.body_id(sim.sphere_body(s));
+    snap.material[s] = sim.sphere_material(s);
+  }
+  return snap;
+}
+
+}  // namespace
+
+int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
+  if (params.run.threads > 0) omp_set_num_threads(static_cast<int>(params.run.threads));
+  SiloDemModel model = build_silo_dem_model(params);  // input errors surface here, nothing written yet
+  dem::Simulation& sim = *model.simulation;
+
+  const auto& out = options.output_directory;
+  prepare_output_directory(out, options.force);
+  RunManifest manifest(options.command_line);
+  manifest.set("case_file", params.source);
+  manifest.set("parameters", params.as_parsed);
+  manifest.set("seed", params.run.seed);
+  manifest.set("threads", omp_get_max_threads());
+  manifest.set("stiffness", model.stiffness_note);
+
+  std::cerr << "silo: case " << params.source << "\n";
+  std::cerr << "silo: " << model.stiffness_note << "\n";
+  std::cerr << "silo: " << omp_get_max_threads() << " threads, seed " << params.run.seed << "\n";
+
+  CsvWriter load_cell(out / "load_cell.csv", {"time_s", "mass_kg"},
+                      {"Load cell: mass of beans that have passed below the orifice plane,",
+                       "against time since the gate opened. Case: " + params.source});
+  std::unique_ptr<ParticleVtkWriter> vtk;
+  if (params.output.snapshot_interval_s > 0.0) {
+    std::filesystem::create_directories(out / "particles");
+    vtk = std::make_unique<ParticleVtkWriter>(out / "particles", "particles");
+  }
+
+  dem::SiloDischarge procedure(sim, model.procedure, model.bean_shape, model.gate_wall);
+  dem::SiloDischarge::Observers observers;
+  double last_snapshot_time = -1.0;
+  observers.snapshot = [&](const dem::Simulation& s, dem::DischargePhase) {
+    if (!vtk || s.time_s() <= last_snapshot_time) return;
+    vtk->write(snapshot_of(s));
+    last_snapshot_time = s.time_s();
+  };
+  observers.load_cell = [&](const dem::LoadCellSample& sample) { load_cell.add_row({sample.time_s, sample.mass_kg}); };
+  observers.progress = [](const std::string& line) { std::cerr << "silo: " << line << "\n"; };
+  observers.phase_change = [&](const dem::Simulation& s, dem::DischargePhase phase) {
+    std::cerr << "silo: t = " << s.time_s() << " s: " << dem::to_string(phase) << "\n";
+    if (phase == dem::DischargePhase::settle) std::cerr << s.startup_report() << "\n";
+  };
+  std::cerr << sim.startup_report() << "\n";
+
+  const auto wall_start = std::chrono::steady_clock::now();
+  const std::uint64_t steps_before = sim.steps_done();
+  const dem::SiloDischargeResult result = procedure.run(observers);
+  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  load_cell.close();
+
+  nlohmann::json summary;
+  summary["bodies_inserted"] = result.bodies_inserted;
+  summary["charge_kg"] = result.charge_kg;
+  summary["settled"] = result.settled;
+  summary["fill_end_s"] = result.fill_end_s;
+  summary["settle_end_s"] = result.settle_end_s;
+  summary["open_time_s"] = result.open_time_s;
+  summary["end_time_s"] = result.end_time_s;
+  summary["jammed"] = result.jammed;
+  summary["emptied"] = result.emptied;
+  summary["discharged_kg"] = result.discharged_kg;
+  summary["discharge_time_s"] = result.discharge_time_s;
+  summary["flow_rate_kg_s"] = result.flow_rate_kg_s;
+  summary["flow_rate_window"] = "least-squares slope over 20-80 % of the discharged mass";
+  summary["steps"] = sim.steps_done() - steps_before;
+  summary["wall_clock_s"] = wall_s;
+  const auto& stats = sim.neighbor_statistics();
+  summary["neighbor_list_rebuilds"] = stats.rebuilds;
+  summary["dropped_wall_contacts"] = stats.dropped_wall_contacts;
+  {
+    std::ofstream f(out / "summary.json");
+    f << summary.dump(2) << "\n";
+  }
+  nlohmann::json outputs = {{"load_cell", "load_cell.csv"}, {"summary", "summary.json"}};
+  if (vtk) outputs["particles"] = "particles/particles.pvd";
+  manifest.set("outputs", outputs);
+  manifest.set("result", summary);
+  manifest.finish(out / "manifest.json");
+
+  std::cout << "silo dem: " << result.bodies_inserted << " beans (" << result.charge_kg << " kg), "
+            << (result.jammed ? "JAMMED" : result.emptied ? "emptied" : "stopped at the time limit") << " after "
+            << result.discharge_time_s << " s of discharge, flow rate " << result.flow_rate_kg_s << " kg/s\n";
+  std::cout << "silo dem: outputs in " << std::filesystem::absolute(out).string() << "\n";
+  std::cout << "  manifest.json, summary.json, load_cell.csv";
+  if (vtk) std::cout << ", particles/particles.pvd (" << vtk->snapshots_written() << " snapshots, open in ParaView)";
+  std::cout << "\n";
+  return 0;
+}
+
+}  // namespace silo::app

@@ -1,0 +1,64 @@
+// The `silo` command: a thin layer over the libraries.
+#include "silo/app/dem_driver.hpp"
+#include "silo/app/embedded_default_case.hpp"
+#include "silo/app/output_directory.hpp"
+#include "silo/app/parameters.hpp"
+#include "silo/app/version.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <sstream>
+#include <string>
+
+int main(int argc, char** argv) {
+  CLI::App app{"silo: coupled DEM-FEM silo wall stress analysis"};
+  app.require_subcommand(0, 1);
+  app.set_version_flag("--version", std::string("silo ") + silo::app::version() + " (commit " +
+                                        silo::app::git_commit() + ")");
+
+  auto* params_cmd = app.add_subcommand("params", "Print the documented template of a case deck (.prm)");
+
+  auto* dem_cmd = app.add_subcommand("dem", "Run the DEM silo procedure: fill, settle, rest, open, discharge");
+  std::string case_file;
+  std::string out_dir;
+  bool force = false;
+  dem_cmd->add_option("case", case_file, "Case deck (.prm); the embedded reference case if omitted")
+      ->check(CLI::ExistingFile);
+  dem_cmd->add_option("--out,-o", out_dir, "Output folder (created; must be empty unless --force)")->required();
+  dem_cmd->add_flag("--force", force, "Write into a non-empty output folder");
+
+  CLI11_PARSE(app, argc, argv);
+
+  std::ostringstream command;
+  for (int i = 0; i < argc; ++i) command << (i ? " " : "") << argv[i];
+
+  try {
+    if (params_cmd->parsed()) {
+      silo::app::print_parameter_template(std::cout);
+      return 0;
+    }
+    if (dem_cmd->parsed()) {
+      const silo::app::CaseParameters params =
+          case_file.empty() ? silo::app::parse_case_text(silo::app::embedded_default_case_text(),
+                                                         silo::app::embedded_default_case_name())
+                            : silo::app::parse_case_file(case_file);
+      silo::app::DemRunOptions options;
+      options.output_directory = out_dir;
+      options.force = force;
+      options.command_line = command.str();
+      return silo::app::run_dem_case(params, options);
+    }
+    std::cout << app.help();
+    return 0;
+  } catch (const silo::app::InputError& e) {
+    std::cerr << "silo: error: " << e.what() << "\n";
+    return 2;
+  } catch (const silo::app::OutputDirectoryError& e) {
+    std::cerr << "silo: error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "silo: error: " << e.what() << "\n";
+    return 1;
+  }
+}

@@ -1,0 +1,52 @@
+// Rain insertion: bodies appear at random, non-overlapping places in a region above the bed, at a
+// controlled rate, until a target count or mass. Positions and orientations come from counter-based
+// streams keyed by the attempt number, so a fill is reproducible from the seed alone.
+#pragma once
+
+#include "silo/dem/simulation.hpp"
+
+#include <cstdint>
+
+namespace silo::dem {
+
+/// A vertical cylindrical slab on the z axis of (x, y) = centre.
+struct InsertionRegion {
+  double centre_x_m = 0.0, centre_y_m = 0.0;
+  double radius_m = 0.05;  ///< body centres lie within this radius
+  double z_min_m = 0.0, z_max_m = 0.1;
+};
+
+struct RainInsertionSettings {
+  InsertionRegion region;
+  double rate_per_s = 1000.0;       ///< bodies per second of simulated time
+  std::uint64_t target_count = 0;   ///< stop after this many bodies (0: use the mass)
+  double target_mass_kg = 0.0;      ///< stop once this mass has been inserted
+  Vec3 initial_velocity_m_s = Vec3(0.0, 0.0, -1.0);
+  int attempts_per_body = 40;       ///< placement attempts per body and step before waiting
+  std::uint64_t seed = 1;
+  bool random_orientation = true;
+};
+
+class RainInserter {
+public:
+  RainInserter(RainInsertionSettings settings, int shape);
+
+  /// Inserts the bodies that are due at the simulation's current time; returns how many.
+  std::size_t insert_due(Simulation& sim);
+  bool done() const;
+  std::uint64_t inserted() const { return inserted_; }
+  double inserted_mass_kg() const { return inserted_mass_kg_; }
+  /// The count the target amounts to for bodies of mass `body_mass_kg`.
+  std::uint64_t target_count(double body_mass_kg) const;
+
+private:
+  RainInsertionSettings settings_;
+  int shape_;
+  double start_time_s_ = -1.0;
+  std::uint64_t inserted_ = 0;
+  double inserted_mass_kg_ = 0.0;
+  double body_mass_kg_ = 0.0;
+  std::uint64_t attempt_ = 0;
+};
+
+}  // namespace silo::dem

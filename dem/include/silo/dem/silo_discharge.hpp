@@ -1,0 +1,96 @@
+// The lab procedure on a DEM system: fill by rain insertion, settle, rest, open the gate, discharge
+// until empty or jammed, weighing what passes the orifice plane (the load cell).
+//
+// Coordinates follow the silo geometry: z = 0 on the orifice plane, the axis at x = y = 0.
+#pragma once
+
+#include "silo/dem/insertion.hpp"
+#include "silo/dem/simulation.hpp"
+
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace silo::dem {
+
+enum class DischargePhase { fill, settle, rest, discharge, done };
+const char* to_string(DischargePhase phase);
+
+enum class GateOpening { slide, vanish };
+
+struct SiloDischargeSettings {
+  RainInsertionSettings fill;
+  double settle_kinetic_energy_J = 1e-7;  ///< settled once the mean kinetic energy per body is below
+  double max_settle_time_s = 5.0;
+  double rest_time_s = 0.1;
+  GateOpening gate = GateOpening::slide;
+  double gate_speed_m_s = 0.5;
+  double gate_travel_m = 0.1;       ///< the sliding gate is removed after this travel
+  double orifice_radius_m = 0.02;
+  double removal_z_m = -0.1;        ///< bodies below this height have left the rig
+  double max_discharge_time_s = 60.0;
+  double jam_time_s = 2.0;          ///< no body through the orifice for this long: jammed
+  double empty_fraction = 0.0;      ///< stop once at most this share of the charge remains
+  double load_cell_interval_s = 0.01;
+  double snapshot_interval_s = 0.0; ///< 0: no snapshots
+  double progress_interval_s = 10.0;  ///< wall-clock seconds between progress reports
+};
+
+struct LoadCellSample {
+  double time_s;       ///< since the gate opened
+  double mass_kg;      ///< discharged mass (bodies whose centre has passed below the orifice plane)
+};
+
+struct SiloDischargeResult {
+  std::uint64_t bodies_inserted = 0;
+  double charge_kg = 0.0;
+  double fill_end_s = 0.0, settle_end_s = 0.0, open_time_s = 0.0, end_time_s = 0.0;
+  bool settled = false;          ///< false when the settle phase hit its time limit
+  bool jammed = false;
+  bool emptied = false;
+  double discharged_kg = 0.0;
+  double discharge_time_s = 0.0;  ///< from opening until the last body passed (or the stop)
+  double flow_rate_kg_s = 0.0;    ///< least-squares slope of the load cell over 20-80 % of the discharge
+  std::vector<LoadCellSample> load_cell;
+};
+
+/// Least-squares slope of mass against time over the samples between `lo` and `hi` of `total`.
+double steady_flow_rate(const std::vector<LoadCellSample>& samples, double total_kg, double lo = 0.2,
+                        double hi = 0.8);
+
+class SiloDischarge {
+public:
+  struct Observers {
+    /// Every snapshot interval of simulated time, and once at the end of each phase.
+    std::function<void(const Simulation&, DischargePhase)> snapshot;
+    /// Every load cell interval after opening.
+    std::function<void(const LoadCellSample&)> load_cell;
+    /// A progress line, a few times a minute at most.
+    std::function<void(const std::string&)> progress;
+    /// Once at each phase change (the phase that starts).
+    std::function<void(const Simulation&, DischargePhase)> phase_change;
+  };
+
+  /// `gate_wall` is the index of the gate mesh in the simulation (or -1 with no gate, e.g. when
+  /// the orifice is closed by a plane `gate_plane`).
+  SiloDischarge(Simulation& sim, SiloDischargeSettings settings, int bean_shape, int gate_wall,
+                int gate_plane = -1);
+
+  SiloDischargeResult run(const Observers& observers);
+
+private:
+  double discharged_mass_kg() const;
+  void remove_departed();
+  void maybe_progress(const Observers& obs, DischargePhase phase, double fraction_done);
+
+  Simulation& sim_;
+  SiloDischargeSettings settings_;
+  int bean_shape_;
+  int gate_wall_, gate_plane_;
+  double removed_mass_kg_ = 0.0;
+  double wall_start_ = 0.0, last_progress_ = 0.0, phase_wall_start_ = 0.0;
+  DischargePhase progress_phase_ = DischargePhase::done;
+  std::uint64_t steps_at_last_progress_ = 0;
+};
+
+}  // namespace silo::dem

@@ -1,0 +1,275 @@
+// The DEM system: bodies (spheres and rigid clumps), walls, contacts, and the time step.
+//
+// One step is velocity Verlet (half kick, drift, forces, half kick) for translation and the
+// Dullweber-Leimkuhler-McLachlan splitting for clump rotation. The force stages are:
+//   neighbour search  (neighbor_search.cpp)  cell grid + Verlet skin, pair and wall candidate lists
+//   contact forces    (contact_forces.cpp)   particle-particle pairs, then per sphere its walls
+//   integration       (integrator.cpp)       kicks, drift, free rotation, sphere placement
+//
+// Determinism: every parallel loop writes only to the elements it owns (pair forces go to a
+// per-pair array and are gathered per sphere in a fixed order; wall impulses are summed serially
+// from per-sphere slots), so a run is bitwise identical for any number of threads.
+#pragma once
+
+#include "silo/dem/contact/contact_law_factory.hpp"
+#include "silo/dem/materials.hpp"
+#include "silo/dem/shape.hpp"
+#include "silo/dem/types.hpp"
+#include "silo/dem/walls.hpp"
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace silo::dem {
+
+struct SimulationSettings {
+  double time_step_s = 2e-5;
+  Vec3 gravity_m_s2 = Vec3(0.0, 0.0, -9.81);
+  /// Verlet skin (m); 0 chooses 0.4 x the largest sphere diameter.
+  double skin_m = 0.0;
+  /// Box of the cell grid; particles outside it are still found (their cells are clamped).
+  Vec3 domain_min_m = Vec3(-1.0, -1.0, -1.0);
+  Vec3 domain_max_m = Vec3(1.0, 1.0, 1.0);
+  NormalTangentialLaw normal_tangential_law = NormalTangentialLaw::hertz_mindlin;
+  RollingResistanceModel rolling_resistance = RollingResistanceModel::constant_torque;
+  double rolling_damping_ratio = 0.3;  ///< type C only
+  double rayleigh_warning_fraction = 0.2;  ///< warn when dt exceeds this fraction of dt_R
+  double rayleigh_refusal_fraction = 1.0;  ///< refuse to run above this fraction
+  /// Rebuild the neighbour lists in cell order every this many rebuilds (0: never reorder).
+  int reorder_every_rebuilds = 4;
+};
+
+/// Where a wall contact of a sphere sits and what it carries.
+struct WallContactSlot {
+  std::uint32_t element = 0;  ///< global wall element: triangles of all meshes, then planes
+  std::int32_t wall = -1;     ///< mesh index, or -1 - plane index for a plane
+  std::uint32_t feature_key = 0;  ///< face: triangle; edge: edge id; vertex: vertex id (per mesh)
+  std::uint8_t feature = 0;   ///< TriangleFeature, or 255 for a plane
+  Vec3 normal = Vec3::Zero();
+  ContactHistory history;
+  Vec3 force_on_wall_N = Vec3::Zero();  ///< this step's force on the wall element
+  Vec3 contact_point_m = Vec3::Zero();
+  double elastic_energy_J = 0.0;  ///< energy in the Hertz normal spring, (2/5) k_n delta^2
+};
+
+struct NeighborStatistics {
+  std::uint64_t rebuilds = 0;
+  std::uint64_t pairs = 0;          ///< sphere pairs in the current Verlet list
+  std::uint64_t wall_candidates = 0;
+  std::uint64_t contacts = 0;       ///< touching sphere pairs in the last force evaluation
+  std::uint64_t wall_contacts = 0;  ///< wall contacts in the last force evaluation
+  std::uint64_t dropped_wall_contacts = 0;  ///< beyond the slot capacity (should stay 0)
+};
+
+class Simulation {
+public:
+  static constexpr int max_wall_contacts_per_sphere = 8;
+
+  explicit Simulation(SimulationSettings settings);
+
+  // ---- set-up ------------------------------------------------------------------------------
+  int add_material(const MaterialProperties& material);
+  /// Interaction of two materials (symmetric). Every pair that can touch must be set.
+  void set_interaction(int material_a, int material_b, const InteractionProperties& interaction);
+  int add_shape(const BodyShape& shape);
+  int add_wall(TriangleMeshWall wall);
+  int add_plane(PlaneWall plane);
+  /// Called with warnings (e.g. a time step above 20 % of the Rayleigh step).
+  void set_logger(std::function<void(const std::string&)> logger) { logger_ = std::move(logger); }
+
+  // ---- bodies ------------------------------------------------------------------------------
+  /// Adds a body; returns its global id. Orientation maps the shape's principal frame to world.
+  GlobalId add_body(int shape, const Vec3& position_m, const Quat& orientation = Quat::Identity(),
+                    const Vec3& velocity_m_s = Vec3::Zero(),
+                    const Vec3& angular_velocity_rad_s = Vec3::Zero());
+  /// Removes the bodies for which `predicate(body index)` is true; returns how many.
+  std::size_t remove_bodies_if(const std::function<bool(std::size_t)>& predicate);
+
+  // ---- time stepping -------------------------------------------------------------------------
+  void step();
+  void run_steps(std::uint64_t steps);
+  double time_s() const { return time_s_; }
+  std::uint64_t steps_done() const { return steps_; }
+  double time_step_s() const { return settings_.time_step_s; }
+  const SimulationSettings& settings() const { return settings_; }
+
+  // ---- state, read-only --------------------------------------------------------------------
+  std::size_t num_bodies() const { return body_id_.size(); }
+  std::size_t num_spheres() const { return sphere_body_.size(); }
+  GlobalId body_id(std::size_t b) const { return body_id_[b]; }
+  int body_shape(std::size_t b) const { return body_shape_[b]; }
+  const Vec3& body_position(std::size_t b) const { return position_[b]; }
+  const Vec3& body_velocity(std::size_t b) const { return velocity_[b]; }
+  const Vec3& body_angular_velocity(std::size_t b) const { return angular_velocity_[b]; }
+  const Vec3& body_angular_momentum(std::size_t b) const { return angular_momentum_[b]; }
+  const Quat& body_orientation(std::size_t b) const { return orientation_[b]; }
+  double body_mass(std::size_t b) const { return mass_[b]; }
+  /// Total force (contacts and gravity) and torque about the centre of mass, last evaluation.
+  const Vec3& body_force(std::size_t b) const { return force_[b]; }
+  const Vec3& body_torque(std::size_t b) const { return torque_[b]; }
+
+  std::size_t sphere_body(std::size_t s) const { return sphere_body_[s]; }
+  const Vec3& sphere_position(std::size_t s) const { return sphere_position_[s]; }
+  const Vec3& sphere_velocity(std::size_t s) const { return sphere_velocity_[s]; }
+  double sphere_radius(std::size_t s) const { return sphere_radius_[s]; }
+  int sphere_material(std::size_t s) const { return sphere_material_[s]; }
+
+  const BodyShape& shape(int i) const { return shapes_[i]; }
+  std::size_t num_shapes() const { return shapes_.size(); }
+  const MaterialProperties& material(int i) const { return materials_[i]; }
+  std::size_t num_walls() const { return walls_.size(); }
+  TriangleMeshWall& wall(int i) { return walls_[i]; }
+  const TriangleMeshWall& wall(int i) const { return walls_[i]; }
+  std::size_t num_planes() const { return planes_.size(); }
+  PlaneWall& plane(int i) { return planes_[i]; }
+  /// Global wall element index of triangle t of mesh w, and of plane p.
+  std::uint32_t wall_element(int w, std::size_t t) const {
+    return wall_element_offset_[w] + static_cast<std::uint32_t>(t);
+  }
+  std::uint32_t plane_element(int p) const { return num_triangles_total_ + p; }
+  std::size_t num_wall_elements() const { return num_triangles_total_ + planes_.size(); }
+
+  /// Wall impulses per element since the last reset (see WallImpulse), and the time since then.
+  const std::vector<WallImpulse>& wall_impulses() const { return wall_impulse_; }
+  double wall_impulse_window_s() const { return impulse_window_s_; }
+  void reset_wall_impulses();
+  /// Force on each wall element in the last step (N): the instantaneous wall load.
+  const std::vector<Vec3>& wall_forces() const { return wall_force_; }
+
+  double translational_kinetic_energy_J() const;
+  double rotational_kinetic_energy_J() const;
+  double kinetic_energy_J() const {
+    return translational_kinetic_energy_J() + rotational_kinetic_energy_J();
+  }
+  /// Gravitational potential energy -m g . x summed over bodies.
+  double potential_energy_J() const;
+  /// Elastic energy stored in the Hertz normal springs of touching pairs and wall contacts.
+  double elastic_energy_J() const;
+  Vec3 linear_momentum() const;
+  Vec3 angular_momentum_about_origin() const;
+  double total_mass_kg() const;
+
+  const NeighborStatistics& neighbor_statistics() const { return stats_; }
+  double skin_m() const { return skin_; }
+  /// Largest dt / dt_R over the particle shapes (dt_R of their smallest sphere).
+  double rayleigh_fraction() const;
+  /// One paragraph for the log: counts, time step against the Rayleigh step, skin, overlaps.
+  std::string startup_report() const;
+  /// Largest overlap between two spheres of different bodies relative to the smaller radius.
+  double max_relative_overlap() const;
+
+  /// True when the sphere at `centre` with radius r overlaps no sphere (within `gap`).
+  bool is_free(const Vec3& centre, double radius_m, double gap_m = 0.0) const;
+
+private:
+  // integrator.cpp
+  void kick(double half_dt);
+  void drift(double dt);
+  // neighbor_search.cpp
+  void rebuild_neighbor_lists();
+  void save_pair_history();
+  void reorder_bodies_by_cell();
+  void bin_spheres();
+  void build_pair_list();
+  void bin_wall_triangles();
+  void build_wall_candidates();
+  std::int64_t cell_of(const Vec3& x) const;
+  void cell_coordinates(const Vec3& x, int& i, int& j, int& k) const;
+  // contact_forces.cpp
+  void compute_forces(bool accumulate_impulses);
+  template <typename Normal, typename Rolling>
+  void compute_forces_with();
+  void accumulate_wall_loads(bool accumulate_impulses);
+  void build_pair_table();
+  void setup_grid();
+
+  void check_time_step();
+  void apply_sphere_permutation(const std::vector<std::uint32_t>& new_to_old_body);
+
+  SimulationSettings settings_;
+  std::function<void(const std::string&)> logger_;
+  double time_s_ = 0.0;
+  std::uint64_t steps_ = 0;
+  bool lists_valid_ = false;
+  bool forces_valid_ = false;
+  bool time_step_checked_ = false;
+
+  std::vector<MaterialProperties> materials_;
+  std::vector<InteractionProperties> interactions_;  // n x n, filled by set_interaction
+  std::vector<char> interaction_set_;
+  PairTable pair_table_;
+  std::vector<BodyShape> shapes_;
+  std::vector<TriangleMeshWall> walls_;
+  std::vector<PlaneWall> planes_;
+  std::vector<std::uint32_t> wall_element_offset_;
+  std::uint32_t num_triangles_total_ = 0;
+
+  // ---- bodies (structure of arrays) ----
+  std::vector<GlobalId> body_id_;
+  std::vector<int> body_shape_;
+  std::vector<Vec3> position_, velocity_, angular_momentum_, angular_velocity_;
+  std::vector<Quat> orientation_;
+  std::vector<double> mass_, inverse_mass_;
+  std::vector<Vec3> inverse_inertia_;  // principal, 1/I_k
+  std::vector<Vec3> force_, torque_;
+  std::vector<std::uint32_t> body_first_sphere_, body_num_spheres_;
+  GlobalId next_body_id_ = 0;
+
+  // ---- spheres (the contact primitives; contiguous per body) ----
+  std::vector<std::uint32_t> sphere_body_;
+  std::vector<Vec3> sphere_offset_;  // principal frame of the body
+  std::vector<double> sphere_radius_;
+  std::vector<int> sphere_material_;
+  std::vector<GlobalId> sphere_id_;
+  std::vector<Vec3> sphere_position_, sphere_velocity_;
+  std::vector<Vec3> sphere_force_, sphere_torque_;  // about the sphere centre
+  std::vector<Vec3> sphere_position_at_build_;
+  std::vector<WallContactSlot> wall_slots_;  // wall contacts of sphere s at [s * K, s * K + count)  // max_wall_contacts_per_sphere per sphere
+  std::vector<std::uint8_t> wall_slot_count_;
+  GlobalId next_sphere_id_ = 0;
+  double max_sphere_radius_ = 0.0;
+
+  // ---- neighbour search ----
+  double skin_ = 0.0;
+  Vec3 cell_size_ = Vec3::Ones();
+  Vec3 inverse_cell_size_ = Vec3::Ones();
+  int cells_[3] = {1, 1, 1};
+  bool grid_ready_ = false;
+  bool history_saved_ = false;
+  bool pair_table_ready_ = false;
+  std::vector<std::uint32_t> cell_start_;     // ncells + 1
+  std::vector<std::uint32_t> cell_spheres_;   // sphere indices sorted by cell
+  std::vector<std::uint32_t> sphere_cell_;
+  std::uint64_t rebuilds_since_reorder_ = 0;
+  double wall_displacement_since_build_ = 0.0;
+
+  // Verlet pair list in CSR form by its first sphere a (a < b).
+  std::vector<std::uint32_t> pair_start_;  // num_spheres + 1
+  std::vector<std::uint32_t> pair_b_;
+  std::vector<std::uint32_t> pair_a_;
+  std::vector<ContactHistory> pair_history_;
+  std::vector<Vec3> pair_force_, pair_torque_a_, pair_torque_b_;
+  std::vector<std::uint32_t> reverse_start_, reverse_pair_;  // pairs in which a sphere is b
+  // History saved across a rebuild, keyed by sphere global ids (CSR by the smaller id).
+  std::vector<std::uint32_t> saved_start_;
+  std::vector<GlobalId> saved_partner_;
+  std::vector<ContactHistory> saved_history_;
+  std::vector<std::vector<std::uint32_t>> thread_pairs_b_, thread_pairs_a_;
+  std::vector<std::vector<ContactHistory>> thread_pairs_history_;
+
+  // Wall triangles binned on the same grid, and per-sphere candidate triangles.
+  std::vector<std::uint32_t> cell_triangle_start_, cell_triangles_;
+  std::vector<std::uint32_t> candidate_start_, candidate_element_;
+  std::vector<std::uint32_t> element_wall_;  // mesh index of each triangle element
+  std::vector<std::uint32_t> element_triangle_;  // triangle index within its mesh
+
+  std::vector<WallImpulse> wall_impulse_;
+  std::vector<Vec3> wall_force_;
+  double impulse_window_s_ = 0.0;
+
+  NeighborStatistics stats_;
+};
+
+}  // namespace silo::dem

@@ -1,0 +1,20 @@
+// Basic vocabulary types of the DEM core. Everything is SI: m, kg, s, N, Pa, rad.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstdint>
+
+namespace silo::dem {
+
+using Vec3 = Eigen::Vector3d;
+using Mat3 = Eigen::Matrix3d;
+using Quat = Eigen::Quaterniond;
+
+/// Global, never reused identifier of a body (sphere or clump) or of one of its spheres.
+using GlobalId = std::uint64_t;
+
+inline constexpr double pi = 3.14159265358979323846;
+
+}  // namespace silo::dem

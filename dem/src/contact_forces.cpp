@@ -1,0 +1,350 @@
+// Contact forces: particle-particle pairs from the Verlet list, then per sphere its wall contacts,
+// then the sum over the spheres of each body. The laws are template parameters (one switch per
+// step in compute_forces, no virtual call per contact).
+#include "silo/dem/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace silo::dem {
+namespace {
+
+constexpr std::uint8_t plane_feature = 255;
+constexpr int max_touching_triangles = 24;
+
+/// A touching triangle feature found for one sphere, before de-duplication.
+struct TriangleTouch {
+  std::uint32_t element;
+  std::uint32_t feature_key;  // triangle, edge id or vertex id within the mesh
+  std::array<std::uint32_t, 2> feature_vertices;  // the edge's or the vertex's vertex ids
+  std::int32_t wall;
+  std::uint8_t feature;
+  Vec3 point;
+  Vec3 normal;
+  double distance;
+  bool keep;
+};
+
+/// Rolling inertia of one partner, I + m r^2, with the sphere value I = 2/5 m r^2.
+inline double rolling_inertia_of(double mass, double radius) { return 1.4 * mass * radius * radius; }
+
+}  // namespace
+
+void Simulation::compute_forces(bool accumulate_impulses) {
+  switch (settings_.normal_tangential_law) {
+    case NormalTangentialLaw::hertz_mindlin:
+      switch (settings_.rolling_resistance) {
+        case RollingResistanceModel::none:
+          compute_forces_with<HertzMindlin, RollingNone>();
+          break;
+        case RollingResistanceModel::constant_torque:
+          compute_forces_with<HertzMindlin, RollingConstantTorque>();
+          break;
+        case RollingResistanceModel::epsd:
+          compute_forces_with<HertzMindlin, RollingEPSD>();
+          break;
+      }
+      break;
+  }
+  accumulate_wall_loads(accumulate_impulses);
+  forces_valid_ = true;
+}
+
+template <typename Normal, typename Rolling>
+void Simulation::compute_forces_with() {
+  const double dt = settings_.time_step_s;
+  const double rolling_damping = settings_.rolling_damping_ratio;
+
+  // ---- 1. particle-particle pairs: each pair writes only its own entries ----------------------
+  const auto num_pairs = static_cast<std::int64_t>(pair_a_.size());
+  std::uint64_t contacts = 0;
+#pragma omp parallel for schedule(static) reduction(+ : contacts)
+  for (std::int64_t ip = 0; ip < num_pairs; ++ip) {
+    const auto p = static_cast<std::size_t>(ip);
+    const std::uint32_t a = pair_a_[p], b = pair_b_[p];
+    const Vec3 d = sphere_position_[a] - sphere_position_[b];
+    const double ra = sphere_radius_[a], rb = sphere_radius_[b];
+    const double reach = ra + rb;
+    const double dist_sq = d.squaredNorm();
+    if (dist_sq >= reach * reach) {
+      pair_force_[p].setZero();
+      pair_torque_a_[p].setZero();
+      pair_torque_b_[p].setZero();
+      pair_history_[p] = ContactHistory{};
+      continue;
+    }
+    ++contacts;
+    const double dist = std::sqrt(dist_sq);
+    const Vec3 n = d / dist;
+    const double overlap = reach - dist;
+    const std::uint32_t body_a = sphere_body_[a], body_b = sphere_body_[b];
+    // Contact point in the middle of the overlap.
+    const Vec3 arm_a = -(ra - 0.5 * overlap) * n;
+    const Vec3 arm_b = (rb - 0.5 * overlap) * n;
+    ContactKinematics k;
+    k.normal = n;
+    k.overlap_m = overlap;
+    k.relative_velocity = (sphere_velocity_[a] + angular_velocity_[body_a].cross(arm_a)) -
+                          (sphere_velocity_[b] + angular_velocity_[body_b].cross(arm_b));
+    k.relative_angular_velocity = angular_velocity_[body_a] - angular_velocity_[body_b];
+    k.effective_radius_m = ra * rb / reach;
+    const double ma = mass_[body_a], mb = mass_[body_b];
+    k.effective_mass_kg = ma * mb / (ma + mb);
+    const double ia = rolling_inertia_of(ma, ra), ib = rolling_inertia_of(mb, rb);
+    k.rolling_inertia_kg_m2 = ia * ib / (ia + ib);
+
+    const PairCoefficients& coeff = pair_table_(sphere_material_[a], sphere_material_[b]);
+    double normal_stiffness = 0.0;
+    ContactHistory& history = pair_history_[p];
+    const ContactResult r = Normal::force(k, coeff, history, dt, normal_stiffness);
+    const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, r.normal_force_N, normal_stiffness,
+                                         history, dt, rolling_damping);
+    pair_force_[p] = r.force;
+    pair_torque_a_[p] = arm_a.cross(r.force) + rolling;
+    pair_torque_b_[p] = arm_b.cross(-r.force) - rolling;
+  }
+  stats_.contacts = contacts;
+
+  // ---- 2. per sphere: gather its pairs in a fixed order, then its wall contacts -------------
+  const auto num_spheres_i = static_cast<std::int64_t>(num_spheres());
+  constexpr int slots = max_wall_contacts_per_sphere;
+  std::uint64_t wall_contacts = 0, dropped = 0;
+#pragma omp parallel for schedule(static) reduction(+ : wall_contacts, dropped)
+  for (std::int64_t is = 0; is < num_spheres_i; ++is) {
+    const auto s = static_cast<std::size_t>(is);
+    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
+    for (std::uint32_t p = pair_start_[s]; p < pair_start_[s + 1]; ++p) {
+      f += pair_force_[p];
+      t += pair_torque_a_[p];
+    }
+    for (std::uint32_t q = reverse_start_[s]; q < reverse_start_[s + 1]; ++q) {
+      const std::uint32_t p = reverse_pair_[q];
+      f -= pair_force_[p];
+      t += pair_torque_b_[p];
+    }
+
+    const Vec3 x = sphere_position_[s];
+    const double r = sphere_radius_[s];
+    const std::uint32_t body = sphere_body_[s];
+
+    // Touching triangle features.
+    TriangleTouch touch[max_touching_triangles];
+    int touching = 0;
+    for (std::uint32_t q = candidate_start_[s]; q < candidate_start_[s + 1]; ++q) {
+      const std::uint32_t e = candidate_element_[q];
+      const std::uint32_t w = element_wall_[e];
+      const TriangleMeshWall& wall = walls_[w];
+      if (!wall.enabled()) continue;
+      const std::uint32_t tri_index = element_triangle_[e];
+      const auto& tri = wall.triangle(tri_index);
+      const ClosestPoint cp =
+          closest_point_on_triangle(x, wall.vertices()[tri[0]], wall.vertices()[tri[1]], wall.vertices()[tri[2]]);
+      const double dist_sq = (x - cp.point).squaredNorm();
+      if (dist_sq >= r * r) continue;
+      if (touching == max_touching_triangles) {
+        ++dropped;
+        continue;
+      }
+      TriangleTouch& c = touch[touching++];
+      c.element = e;
+      c.wall = static_cast<std::int32_t>(w);
+      c.feature = static_cast<std::uint8_t>(cp.feature);
+      c.point = cp.point;
+      c.distance = std::sqrt(dist_sq);
+      c.normal = c.distance > 1e-12 * r ? Vec3((x - cp.point) / c.distance) : wall.face_normal(tri_index);
+      c.keep = true;
+      switch (cp.feature) {
+        case TriangleFeature::face:
+          c.feature_key = tri_index;
+          c.feature_vertices = {tri[0], tri[1]};
+          break;
+        case TriangleFeature::edge:
+          c.feature_key = wall.edge_id(tri_index, cp.index);
+          c.feature_vertices = {tri[cp.index], tri[(cp.index + 1) % 3]};
+          break;
+        case TriangleFeature::vertex:
+          c.feature_key = tri[cp.index];
+          c.feature_vertices = {tri[cp.index], tri[cp.index]};
+          break;
+      }
+    }
+    // One contact per touched surface feature (Hu et al.-style rules):
+    //  - an edge touched through two triangles, or a vertex through several, counts once;
+    //  - an edge or vertex belonging to a triangle that is touched on its face is dropped (on a
+    //    flat or convex mesh it is the same contact seen from a neighbour);
+    //  - contacts on one mesh whose normals differ by less than about 15 degrees are one contact
+    //    with a faceted smooth surface (the curved barrel), the deepest is kept; contacts in a real
+    //    corner (the barrel-hopper crease, 35 degrees) stay separate.
+    auto triangle_has_vertex = [&](const TriangleTouch& face, std::uint32_t v) {
+      const auto& tri = walls_[face.wall].triangle(element_triangle_[face.element]);
+      return tri[0] == v || tri[1] == v || tri[2] == v;
+    };
+    for (int i = 0; i < touching; ++i) {
+      TriangleTouch& c = touch[i];
+      if (c.feature == static_cast<std::uint8_t>(TriangleFeature::face)) continue;
+      for (int j = 0; j < touching && c.keep; ++j) {
+        if (j == i || touch[j].wall != c.wall) continue;
+        const TriangleTouch& o = touch[j];
+        if (o.feature == static_cast<std::uint8_t>(TriangleFeature::face)) {
+          if (triangle_has_vertex(o, c.feature_vertices[0]) && triangle_has_vertex(o, c.feature_vertices[1])) {
+            c.keep = false;
+          }
+        } else if (o.feature == c.feature && o.feature_key == c.feature_key && j < i) {
+          c.keep = false;  // the same edge or vertex reached through another triangle
+        } else if (c.feature == static_cast<std::uint8_t>(TriangleFeature::vertex) &&
+                   o.feature == static_cast<std::uint8_t>(TriangleFeature::edge) &&
+                   (o.feature_vertices[0] == c.feature_key || o.feature_vertices[1] == c.feature_key)) {
+          c.keep = false;
+        }
+      }
+    }
+    constexpr double same_surface_cos = 0.9659;  // cos 15 deg
+    for (int i = 0; i < touching; ++i) {
+      if (!touch[i].keep) continue;
+      for (int j = i + 1; j < touching; ++j) {
+        if (!touch[j].keep || touch[j].wall != touch[i].wall) continue;
+        if (touch[i].normal.dot(touch[j].normal) > same_surface_cos) {
+          if (touch[j].distance < touch[i].distance) {
+            touch[i].keep = false;
+            break;
+          }
+          touch[j].keep = false;
+        }
+      }
+    }
+
+    // History of last step's wall contacts of this sphere: exact feature first, then the same
+    // mesh with a nearly equal normal (a sphere sliding from one triangle onto the next).
+    const std::size_t base = s * slots;
+    const int old_count = wall_slot_count_[s];
+    WallContactSlot old_slots[slots];
+    for (int j = 0; j < old_count; ++j) old_slots[j] = wall_slots_[base + j];
+    bool old_used[slots] = {};
+    auto take_history = [&](std::int32_t wall, std::uint8_t feature, std::uint32_t key, const Vec3& n,
+                            bool exact) -> ContactHistory {
+      for (int j = 0; j < old_count; ++j) {
+        if (old_used[j] || old_slots[j].wall != wall) continue;
+        const bool match = exact ? (old_slots[j].feature == feature && old_slots[j].feature_key == key)
+                                 : old_slots[j].normal.dot(n) > same_surface_cos;
+        if (match) {
+          old_used[j] = true;
+          return old_slots[j].history;
+        }
+      }
+      return ContactHistory{};
+    };
+
+    int count = 0;
+    auto add_wall_contact = [&](std::uint32_t element, std::int32_t wall, std::uint8_t feature,
+                                std::uint32_t key, const Vec3& n, double distance, const Vec3& point,
+                                const Vec3& wall_velocity, int material, const ContactHistory& history_in) {
+      const double overlap = r - distance;
+      const Vec3 arm = -(r - 0.5 * overlap) * n;
+      ContactKinematics k;
+      k.normal = n;
+      k.overlap_m = overlap;
+      k.relative_velocity = sphere_velocity_[s] + angular_velocity_[body].cross(arm) - wall_velocity;
+      k.relative_angular_velocity = angular_velocity_[body];
+      k.effective_radius_m = r;
+      k.effective_mass_kg = mass_[body];
+      k.rolling_inertia_kg_m2 = rolling_inertia_of(mass_[body], r);
+      const PairCoefficients& coeff = pair_table_(sphere_material_[s], material);
+      ContactHistory history = history_in;
+      double normal_stiffness = 0.0;
+      const ContactResult res = Normal::force(k, coeff, history, dt, normal_stiffness);
+      const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, res.normal_force_N, normal_stiffness,
+                                           history, dt, rolling_damping);
+      f += res.force;
+      t += arm.cross(res.force) + rolling;
+      ++wall_contacts;
+      if (count == slots) {
+        ++dropped;  // applied to the sphere, but neither remembered nor booked on the wall
+        return;
+      }
+      WallContactSlot& slot = wall_slots_[base + count++];
+      slot.element = element;
+      slot.wall = wall;
+      slot.feature = feature;
+      slot.feature_key = key;
+      slot.normal = n;
+      slot.history = history;
+      slot.force_on_wall_N = -res.force;
+      slot.contact_point_m = point;
+      slot.elastic_energy_J = 0.4 * (2.0 / 3.0) * 2.0 * coeff.effective_youngs_Pa *
+                              std::sqrt(r * overlap) * overlap * overlap;
+    };
+
+    ContactHistory touch_history[max_touching_triangles];
+    bool matched[max_touching_triangles] = {};
+    for (int i = 0; i < touching; ++i) {
+      if (!touch[i].keep) continue;
+      const int before = static_cast<int>(std::count(old_used, old_used + slots, true));
+      touch_history[i] = take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, true);
+      matched[i] = static_cast<int>(std::count(old_used, old_used + slots, true)) > before;
+    }
+    for (int i = 0; i < touching; ++i) {
+      if (!touch[i].keep || matched[i]) continue;
+      touch_history[i] = take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, false);
+    }
+    for (int i = 0; i < touching; ++i) {
+      if (!touch[i].keep) continue;
+      const TriangleMeshWall& wall = walls_[touch[i].wall];
+      add_wall_contact(touch[i].element, touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal,
+                       touch[i].distance, touch[i].point, wall.velocity(), wall.material(), touch_history[i]);
+    }
+
+    // Analytic planes (one-sided: they push towards their normal).
+    for (std::size_t ip = 0; ip < planes_.size(); ++ip) {
+      const PlaneWall& plane = planes_[ip];
+      if (!plane.enabled) continue;
+      const double distance = (x - plane.point_m).dot(plane.normal);
+      if (distance >= r || distance <= -r) continue;
+      const auto wall = static_cast<std::int32_t>(-1 - static_cast<std::int32_t>(ip));
+      const ContactHistory h = take_history(wall, plane_feature, static_cast<std::uint32_t>(ip), plane.normal, true);
+      add_wall_contact(plane_element(static_cast<int>(ip)), wall, plane_feature, static_cast<std::uint32_t>(ip),
+                       plane.normal, distance, x - distance * plane.normal, plane.velocity, plane.material, h);
+    }
+    wall_slot_count_[s] = static_cast<std::uint8_t>(count);
+    sphere_force_[s] = f;
+    sphere_torque_[s] = t;
+  }
+  stats_.wall_contacts = wall_contacts;
+  stats_.dropped_wall_contacts += dropped;
+
+  // ---- 3. per body: gravity, the sum of its spheres and their moments about the centre -------
+  const auto num_bodies_i = static_cast<std::int64_t>(num_bodies());
+  const Vec3 g = settings_.gravity_m_s2;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t ib = 0; ib < num_bodies_i; ++ib) {
+    const auto b = static_cast<std::size_t>(ib);
+    const std::uint32_t first = body_first_sphere_[b];
+    const std::uint32_t end = first + body_num_spheres_[b];
+    Vec3 f = mass_[b] * g, t = Vec3::Zero();
+    for (std::uint32_t s = first; s < end; ++s) {
+      f += sphere_force_[s];
+      t += sphere_torque_[s] + (sphere_position_[s] - position_[b]).cross(sphere_force_[s]);
+    }
+    force_[b] = f;
+    torque_[b] = t;
+  }
+}
+
+void Simulation::accumulate_wall_loads(bool accumulate_impulses) {
+  // Serial on purpose: the sums are then the same for any number of threads.
+  std::fill(wall_force_.begin(), wall_force_.end(), Vec3::Zero());
+  const double dt = settings_.time_step_s;
+  constexpr int slots = max_wall_contacts_per_sphere;
+  for (std::size_t s = 0; s < num_spheres(); ++s) {
+    for (int k = 0; k < wall_slot_count_[s]; ++k) {
+      const WallContactSlot& slot = wall_slots_[s * slots + k];
+      wall_force_[slot.element] += slot.force_on_wall_N;
+      if (accumulate_impulses) {
+        wall_impulse_[slot.element].impulse_N_s += dt * slot.force_on_wall_N;
+        wall_impulse_[slot.element].moment_impulse_N_m_s += dt * slot.contact_point_m.cross(slot.force_on_wall_N);
+      }
+    }
+  }
+  if (accumulate_impulses) impulse_window_s_ += dt;
+}
+
+}  // namespace silo::dem

@@ -1,0 +1,76 @@
+#include "silo/dem/insertion.hpp"
+
+#include "silo/dem/random.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace silo::dem {
+
+RainInserter::RainInserter(RainInsertionSettings settings, int shape)
+    : settings_(settings), shape_(shape) {
+  if (!(settings_.rate_per_s > 0.0)) throw std::invalid_argument("insertion rate must be positive");
+  if (settings_.target_count == 0 && !(settings_.target_mass_kg > 0.0)) {
+    throw std::invalid_argument("insertion needs a target count or a target mass");
+  }
+  if (!(settings_.region.radius_m >= 0.0) || !(settings_.region.z_max_m >= settings_.region.z_min_m)) {
+    throw std::invalid_argument("insertion region is empty");
+  }
+}
+
+std::uint64_t RainInserter::target_count(double body_mass_kg) const {
+  if (settings_.target_count > 0) return settings_.target_count;
+  return static_cast<std::uint64_t>(std::ceil(settings_.target_mass_kg / body_mass_kg - 1e-9));
+}
+
+bool RainInserter::done() const {
+  if (body_mass_kg_ <= 0.0) return false;
+  return inserted_ >= target_count(body_mass_kg_);
+}
+
+std::size_t RainInserter::insert_due(Simulation& sim) {
+  const BodyShape& shape = sim.shape(shape_);
+  body_mass_kg_ = shape.mass_kg;
+  if (start_time_s_ < 0.0) start_time_s_ = sim.time_s();
+  const std::uint64_t target = target_count(body_mass_kg_);
+  const auto due = std::min<std::uint64_t>(
+      target, static_cast<std::uint64_t>(std::floor((sim.time_s() - start_time_s_) * settings_.rate_per_s)) + 1);
+
+  std::size_t added = 0;
+  const InsertionRegion& region = settings_.region;
+  while (inserted_ < due) {
+    bool placed = false;
+    for (int attempt = 0; attempt < settings_.attempts_per_body && !placed; ++attempt) {
+      RandomStream random(settings_.seed, attempt_++);
+      // Uniform in the disc (radius ~ sqrt(u)) and in height.
+      const double rho = region.radius_m * std::sqrt(random.uniform());
+      const double phi = 2.0 * pi * random.uniform();
+      const Vec3 centre(region.centre_x_m + rho * std::cos(phi), region.centre_y_m + rho * std::sin(phi),
+                        random.uniform(region.z_min_m, region.z_max_m));
+      Quat q = Quat::Identity();
+      if (settings_.random_orientation) {
+        // Uniform random rotation (Shoemake 1992).
+        const double u1 = random.uniform(), u2 = random.uniform(), u3 = random.uniform();
+        q = Quat(std::sqrt(u1) * std::cos(2 * pi * u3), std::sqrt(1 - u1) * std::sin(2 * pi * u2),
+                 std::sqrt(1 - u1) * std::cos(2 * pi * u2), std::sqrt(u1) * std::sin(2 * pi * u3));
+      }
+      bool free = true;
+      for (const auto& s : shape.spheres) {
+        if (!sim.is_free(centre + q * s.centre_m, s.radius_m)) {
+          free = false;
+          break;
+        }
+      }
+      if (!free) continue;
+      sim.add_body(shape_, centre, q, settings_.initial_velocity_m_s);
+      placed = true;
+    }
+    if (!placed) break;  // the region is crowded: try again next step, once the bodies have fallen
+    ++inserted_;
+    ++added;
+    inserted_mass_kg_ += body_mass_kg_;
+  }
+  return added;
+}
+
+}  // namespace silo::dem

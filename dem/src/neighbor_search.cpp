@@ -1,0 +1,319 @@
+// Neighbour search: a cell grid with a Verlet skin. Spheres are binned by a counting sort, the
+// bodies are periodically reordered in cell order (so that neighbours sit close in memory), pair
+// and wall-candidate lists are built per sphere, and contact histories carry over by global id.
+#include "silo/dem/simulation.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+
+namespace silo::dem {
+namespace {
+
+bool has_history(const ContactHistory& h) {
+  return h.tangential_displacement.squaredNorm() > 0.0 || h.rolling_torque.squaredNorm() > 0.0;
+}
+
+/// Splits [0, n) into `parts` contiguous ranges, the same way for any caller.
+std::pair<std::size_t, std::size_t> chunk(std::size_t n, int parts, int part) {
+  const std::size_t base = n / parts, extra = n % parts;
+  const std::size_t p = static_cast<std::size_t>(part);
+  const std::size_t begin = p * base + std::min(p, extra);
+  return {begin, begin + base + (p < extra ? 1 : 0)};
+}
+
+}  // namespace
+
+void Simulation::setup_grid() {
+  skin_ = settings_.skin_m > 0.0 ? settings_.skin_m : 0.4 * 2.0 * max_sphere_radius_;
+  const double cutoff = 2.0 * max_sphere_radius_ + skin_;
+  for (int d = 0; d < 3; ++d) {
+    const double extent = settings_.domain_max_m[d] - settings_.domain_min_m[d];
+    cells_[d] = std::max(1, static_cast<int>(std::floor(extent / cutoff)));
+  }
+  // A dense grid over a large, mostly empty box would cost more than it saves: coarsen it
+  // uniformly until it has at most about two million cells.
+  constexpr double max_cells = 2.0e6;
+  while (static_cast<double>(cells_[0]) * cells_[1] * cells_[2] > max_cells) {
+    for (int d = 0; d < 3; ++d) cells_[d] = std::max(1, (cells_[d] + 1) / 2);
+  }
+  for (int d = 0; d < 3; ++d) {
+    const double extent = settings_.domain_max_m[d] - settings_.domain_min_m[d];
+    cell_size_[d] = extent / cells_[d];
+    inverse_cell_size_[d] = 1.0 / cell_size_[d];
+  }
+  grid_ready_ = true;
+}
+
+void Simulation::cell_coordinates(const Vec3& x, int& i, int& j, int& k) const {
+  // Clamping keeps particles outside the box findable: it never separates two points that are
+  // closer than a cell, so the 27-cell stencil still holds every neighbour.
+  auto coord = [&](int d) {
+    const double c = std::floor((x[d] - settings_.domain_min_m[d]) * inverse_cell_size_[d]);
+    return static_cast<int>(std::clamp(c, 0.0, static_cast<double>(cells_[d] - 1)));
+  };
+  i = coord(0);
+  j = coord(1);
+  k = coord(2);
+}
+
+std::int64_t Simulation::cell_of(const Vec3& x) const {
+  int i, j, k;
+  cell_coordinates(x, i, j, k);
+  return (static_cast<std::int64_t>(k) * cells_[1] + j) * cells_[0] + i;
+}
+
+void Simulation::rebuild_neighbor_lists() {
+  if (!grid_ready_) setup_grid();
+  if (!history_saved_) save_pair_history();
+  if (settings_.reorder_every_rebuilds > 0 &&
+      rebuilds_since_reorder_ % static_cast<std::uint64_t>(settings_.reorder_every_rebuilds) == 0) {
+    reorder_bodies_by_cell();
+  }
+  ++rebuilds_since_reorder_;
+  bin_spheres();
+  build_pair_list();
+  bin_wall_triangles();
+  build_wall_candidates();
+  sphere_position_at_build_ = sphere_position_;
+  wall_displacement_since_build_ = 0.0;
+  history_saved_ = false;
+  lists_valid_ = true;
+  ++stats_.rebuilds;
+}
+
+void Simulation::save_pair_history() {
+  // CSR keyed by the smaller sphere id of each pair that carries history.
+  saved_start_.assign(next_sphere_id_ + 1, 0);
+  std::size_t count = 0;
+  for (std::size_t p = 0; p < pair_a_.size(); ++p) {
+    if (!has_history(pair_history_[p])) continue;
+    const GlobalId key = std::min(sphere_id_[pair_a_[p]], sphere_id_[pair_b_[p]]);
+    ++saved_start_[key + 1];
+    ++count;
+  }
+  std::partial_sum(saved_start_.begin(), saved_start_.end(), saved_start_.begin());
+  saved_partner_.resize(count);
+  saved_history_.resize(count);
+  std::vector<std::uint32_t> fill(saved_start_.begin(), saved_start_.end() - 1);
+  for (std::size_t p = 0; p < pair_a_.size(); ++p) {
+    if (!has_history(pair_history_[p])) continue;
+    const GlobalId ga = sphere_id_[pair_a_[p]], gb = sphere_id_[pair_b_[p]];
+    const GlobalId key = std::min(ga, gb);
+    const std::uint32_t slot = fill[key]++;
+    saved_partner_[slot] = std::max(ga, gb);
+    saved_history_[slot] = pair_history_[p];
+  }
+  history_saved_ = true;
+}
+
+void Simulation::reorder_bodies_by_cell() {
+  const std::size_t n = num_bodies();
+  if (n == 0) return;
+  const std::size_t ncells = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
+  std::vector<std::uint32_t> start(ncells + 1, 0);
+  std::vector<std::uint32_t> cell(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    cell[b] = static_cast<std::uint32_t>(cell_of(position_[b]));
+    ++start[cell[b] + 1];
+  }
+  std::partial_sum(start.begin(), start.end(), start.begin());
+  std::vector<std::uint32_t> new_to_old(n);
+  for (std::size_t b = 0; b < n; ++b) new_to_old[start[cell[b]]++] = static_cast<std::uint32_t>(b);
+  bool identity = true;
+  for (std::size_t b = 0; b < n && identity; ++b) identity = new_to_old[b] == b;
+  if (!identity) apply_sphere_permutation(new_to_old);
+}
+
+void Simulation::bin_spheres() {
+  const std::size_t n = num_spheres();
+  const std::size_t ncells = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
+  cell_start_.assign(ncells + 1, 0);
+  sphere_cell_.resize(n);
+  for (std::size_t s = 0; s < n; ++s) {
+    sphere_cell_[s] = static_cast<std::uint32_t>(cell_of(sphere_position_[s]));
+    ++cell_start_[sphere_cell_[s] + 1];
+  }
+  std::partial_sum(cell_start_.begin(), cell_start_.end(), cell_start_.begin());
+  cell_spheres_.resize(n);
+  std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
+  for (std::size_t s = 0; s < n; ++s) cell_spheres_[fill[sphere_cell_[s]]++] = static_cast<std::uint32_t>(s);
+}
+
+void Simulation::build_pair_list() {
+  const std::size_t n = num_spheres();
+  const int threads = omp_get_max_threads();
+  thread_pairs_a_.resize(threads);
+  thread_pairs_b_.resize(threads);
+  thread_pairs_history_.resize(threads);
+  for (int t = 0; t < threads; ++t) {
+    thread_pairs_a_[t].clear();
+    thread_pairs_b_[t].clear();
+    thread_pairs_history_[t].clear();
+  }
+  pair_start_.assign(n + 1, 0);
+
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const auto [begin, end] = chunk(n, omp_get_num_threads(), t);
+    auto& list_a = thread_pairs_a_[t];
+    auto& list_b = thread_pairs_b_[t];
+    auto& list_h = thread_pairs_history_[t];
+    for (std::size_t a = begin; a < end; ++a) {
+      int ci, cj, ck;
+      cell_coordinates(sphere_position_[a], ci, cj, ck);
+      const Vec3 xa = sphere_position_[a];
+      const double ra = sphere_radius_[a];
+      const std::uint32_t body_a = sphere_body_[a];
+      const GlobalId ga = sphere_id_[a];
+      for (int dk = -1; dk <= 1; ++dk) {
+        const int k = ck + dk;
+        if (k < 0 || k >= cells_[2]) continue;
+        for (int dj = -1; dj <= 1; ++dj) {
+          const int j = cj + dj;
+          if (j < 0 || j >= cells_[1]) continue;
+          for (int di = -1; di <= 1; ++di) {
+            const int i = ci + di;
+            if (i < 0 || i >= cells_[0]) continue;
+            const std::size_t c = (static_cast<std::size_t>(k) * cells_[1] + j) * cells_[0] + i;
+            for (std::uint32_t q = cell_start_[c]; q < cell_start_[c + 1]; ++q) {
+              const std::uint32_t b = cell_spheres_[q];
+              if (b <= a || sphere_body_[b] == body_a) continue;
+              const double reach = ra + sphere_radius_[b] + skin_;
+              if ((sphere_position_[b] - xa).squaredNorm() >= reach * reach) continue;
+              list_a.push_back(static_cast<std::uint32_t>(a));
+              list_b.push_back(b);
+              // Carry the contact history over from the previous list, by global id.
+              ContactHistory h;
+              const GlobalId gb = sphere_id_[b];
+              const GlobalId key = std::min(ga, gb), partner = std::max(ga, gb);
+              if (key + 1 < saved_start_.size()) {
+                for (std::uint32_t o = saved_start_[key]; o < saved_start_[key + 1]; ++o) {
+                  if (saved_partner_[o] == partner) {
+                    h = saved_history_[o];
+                    break;
+                  }
+                }
+              }
+              list_h.push_back(h);
+            }
+          }
+        }
+      }
+    }
+  }
+
+  std::size_t total = 0;
+  for (int t = 0; t < threads; ++t) total += thread_pairs_a_[t].size();
+  pair_a_.resize(total);
+  pair_b_.resize(total);
+  pair_history_.resize(total);
+  std::size_t offset = 0;
+  for (int t = 0; t < threads; ++t) {
+    std::copy(thread_pairs_a_[t].begin(), thread_pairs_a_[t].end(), pair_a_.begin() + offset);
+    std::copy(thread_pairs_b_[t].begin(), thread_pairs_b_[t].end(), pair_b_.begin() + offset);
+    std::copy(thread_pairs_history_[t].begin(), thread_pairs_history_[t].end(),
+              pair_history_.begin() + offset);
+    offset += thread_pairs_a_[t].size();
+  }
+  for (std::size_t p = 0; p < total; ++p) ++pair_start_[pair_a_[p] + 1];
+  std::partial_sum(pair_start_.begin(), pair_start_.end(), pair_start_.begin());
+
+  reverse_start_.assign(n + 1, 0);
+  for (std::size_t p = 0; p < total; ++p) ++reverse_start_[pair_b_[p] + 1];
+  std::partial_sum(reverse_start_.begin(), reverse_start_.end(), reverse_start_.begin());
+  reverse_pair_.resize(total);
+  std::vector<std::uint32_t> fill(reverse_start_.begin(), reverse_start_.end() - 1);
+  for (std::size_t p = 0; p < total; ++p) reverse_pair_[fill[pair_b_[p]]++] = static_cast<std::uint32_t>(p);
+
+  pair_force_.resize(total);
+  pair_torque_a_.resize(total);
+  pair_torque_b_.resize(total);
+  stats_.pairs = total;
+}
+
+void Simulation::bin_wall_triangles() {
+  const std::size_t ncells = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
+  cell_triangle_start_.assign(ncells + 1, 0);
+  cell_triangles_.clear();
+  if (num_triangles_total_ == 0) return;
+  const double margin = max_sphere_radius_ + skin_;
+  // Two passes over the triangles' bounding boxes (grown by the reach of a sphere): count, fill.
+  auto for_each_cell = [&](std::uint32_t e, auto&& visit) {
+    const TriangleMeshWall& w = walls_[element_wall_[e]];
+    const auto& tri = w.triangle(element_triangle_[e]);
+    Vec3 lo = w.vertices()[tri[0]], hi = lo;
+    for (int k = 1; k < 3; ++k) {
+      lo = lo.cwiseMin(w.vertices()[tri[k]]);
+      hi = hi.cwiseMax(w.vertices()[tri[k]]);
+    }
+    int i0, j0, k0, i1, j1, k1;
+    cell_coordinates(lo - Vec3::Constant(margin), i0, j0, k0);
+    cell_coordinates(hi + Vec3::Constant(margin), i1, j1, k1);
+    for (int k = k0; k <= k1; ++k) {
+      for (int j = j0; j <= j1; ++j) {
+        for (int i = i0; i <= i1; ++i) {
+          visit((static_cast<std::size_t>(k) * cells_[1] + j) * cells_[0] + i);
+        }
+      }
+    }
+  };
+  for (std::uint32_t e = 0; e < num_triangles_total_; ++e) {
+    if (!walls_[element_wall_[e]].enabled()) continue;
+    for_each_cell(e, [&](std::size_t c) { ++cell_triangle_start_[c + 1]; });
+  }
+  std::partial_sum(cell_triangle_start_.begin(), cell_triangle_start_.end(), cell_triangle_start_.begin());
+  cell_triangles_.resize(cell_triangle_start_.back());
+  std::vector<std::uint32_t> fill(cell_triangle_start_.begin(), cell_triangle_start_.end() - 1);
+  for (std::uint32_t e = 0; e < num_triangles_total_; ++e) {
+    if (!walls_[element_wall_[e]].enabled()) continue;
+    for_each_cell(e, [&](std::size_t c) { cell_triangles_[fill[c]++] = e; });
+  }
+}
+
+void Simulation::build_wall_candidates() {
+  const std::size_t n = num_spheres();
+  candidate_start_.assign(n + 1, 0);
+  candidate_element_.clear();
+  if (cell_triangles_.empty()) {
+    stats_.wall_candidates = 0;
+    return;
+  }
+  const int threads = omp_get_max_threads();
+  std::vector<std::vector<std::uint32_t>> lists(threads);
+#pragma omp parallel num_threads(threads)
+  {
+    const int t = omp_get_thread_num();
+    const auto [begin, end] = chunk(n, omp_get_num_threads(), t);
+    auto& list = lists[t];
+    for (std::size_t s = begin; s < end; ++s) {
+      const std::size_t c = sphere_cell_[s];
+      const Vec3& x = sphere_position_[s];
+      const double reach = sphere_radius_[s] + skin_;
+      std::uint32_t count = 0;
+      for (std::uint32_t q = cell_triangle_start_[c]; q < cell_triangle_start_[c + 1]; ++q) {
+        const std::uint32_t e = cell_triangles_[q];
+        const TriangleMeshWall& w = walls_[element_wall_[e]];
+        const auto& tri = w.triangle(element_triangle_[e]);
+        const ClosestPoint cp = closest_point_on_triangle(x, w.vertices()[tri[0]], w.vertices()[tri[1]],
+                                                          w.vertices()[tri[2]]);
+        if ((cp.point - x).squaredNorm() < reach * reach) {
+          list.push_back(e);
+          ++count;
+        }
+      }
+      candidate_start_[s + 1] = count;
+    }
+  }
+  std::partial_sum(candidate_start_.begin(), candidate_start_.end(), candidate_start_.begin());
+  candidate_element_.reserve(candidate_start_.back());
+  for (int t = 0; t < threads; ++t) {
+    candidate_element_.insert(candidate_element_.end(), lists[t].begin(), lists[t].end());
+  }
+  stats_.wall_candidates = candidate_element_.size();
+}
+
+}  // namespace silo::dem

@@ -1,0 +1,225 @@
+#include "silo/dem/silo_discharge.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+namespace silo::dem {
+namespace {
+
+double wall_clock_s() {
+  using clock = std::chrono::steady_clock;
+  return std::chrono::duration<double>(clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+const char* to_string(DischargePhase phase) {
+  switch (phase) {
+    case DischargePhase::fill: return "fill";
+    case DischargePhase::settle: return "settle";
+    case DischargePhase::rest: return "rest";
+    case DischargePhase::discharge: return "discharge";
+    case DischargePhase::done: return "done";
+  }
+  return "?";
+}
+
+double steady_flow_rate(const std::vector<LoadCellSample>& samples, double total_kg, double lo, double hi) {
+  double n = 0, st = 0, sm = 0, stt = 0, stm = 0;
+  for (const auto& s : samples) {
+    if (s.mass_kg < lo * total_kg || s.mass_kg > hi * total_kg) continue;
+    n += 1;
+    st += s.time_s;
+    sm += s.mass_kg;
+    stt += s.time_s * s.time_s;
+    stm += s.time_s * s.mass_kg;
+  }
+  const double denom = n * stt - st * st;
+  if (n < 2 || denom <= 0.0) return 0.0;
+  return (n * stm - st * sm) / denom;
+}
+
+SiloDischarge::SiloDischarge(Simulation& sim, SiloDischargeSettings settings, int bean_shape, int gate_wall,
+                             int gate_plane)
+    : sim_(sim), settings_(std::move(settings)), bean_shape_(bean_shape), gate_wall_(gate_wall),
+      gate_plane_(gate_plane) {
+  if (!(settings_.load_cell_interval_s > 0.0)) throw std::invalid_argument("load cell interval must be positive");
+}
+
+double SiloDischarge::discharged_mass_kg() const {
+  double m = removed_mass_kg_;
+  for (std::size_t b = 0; b < sim_.num_bodies(); ++b) {
+    if (sim_.body_position(b).z() < 0.0) m += sim_.body_mass(b);
+  }
+  return m;
+}
+
+void SiloDischarge::remove_departed() {
+  const double z_out = settings_.removal_z_m;
+  double mass = 0.0;
+  sim_.remove_bodies_if([&](std::size_t b) {
+    if (sim_.body_position(b).z() < z_out) {
+      mass += sim_.body_mass(b);
+      return true;
+    }
+    return false;
+  });
+  removed_mass_kg_ += mass;
+}
+
+void SiloDischarge::maybe_progress(const Observers& obs, DischargePhase phase, double fraction_done) {
+  if (!obs.progress) return;
+  const double now = wall_clock_s();
+  if (phase != progress_phase_) {
+    progress_phase_ = phase;
+    phase_wall_start_ = now;
+  }
+  if (now - last_progress_ < settings_.progress_interval_s) return;
+  const double rate = static_cast<double>(sim_.steps_done() - steps_at_last_progress_) / (now - last_progress_);
+  char eta[64] = "ETA unknown (runs until settled)";
+  if (fraction_done > 0.0 && fraction_done < 1.0) {
+    // Phase-local estimate: the rest of this phase at the pace it went so far.
+    const double phase_elapsed = now - phase_wall_start_;
+    std::snprintf(eta, sizeof eta, "phase %.0f %% done, ETA %.0f s", 100.0 * fraction_done,
+                  phase_elapsed * (1.0 - fraction_done) / fraction_done);
+  }
+  char line[256];
+  std::snprintf(line, sizeof line, "[%s] t = %.3f s simulated, %zu bodies, %.0f steps/s, %.0f s elapsed, %s",
+                to_string(phase), sim_.time_s(), sim_.num_bodies(), rate, now - wall_start_, eta);
+  obs.progress(line);
+  last_progress_ = now;
+  steps_at_last_progress_ = sim_.steps_done();
+}
+
+SiloDischargeResult SiloDischarge::run(const Observers& obs) {
+  SiloDischargeResult result;
+  const double dt = sim_.time_step_s();
+  wall_start_ = last_progress_ = wall_clock_s();
+  steps_at_last_progress_ = sim_.steps_done();
+  double next_snapshot = sim_.time_s();
+  auto snapshot_due = [&](DischargePhase phase) {
+    if (settings_.snapshot_interval_s <= 0.0 || !obs.snapshot) return;
+    if (sim_.time_s() + 0.5 * dt >= next_snapshot) {
+      obs.snapshot(sim_, phase);
+      next_snapshot += settings_.snapshot_interval_s;
+    }
+  };
+  auto phase_change = [&](DischargePhase phase) {
+    if (obs.phase_change) obs.phase_change(sim_, phase);
+  };
+  const std::uint64_t remove_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.01 / dt));
+
+  // ---- fill ----
+  phase_change(DischargePhase::fill);
+  RainInserter inserter(settings_.fill, bean_shape_);
+  const std::uint64_t target = inserter.target_count(sim_.shape(bean_shape_).mass_kg);
+  while (!inserter.done()) {
+    inserter.insert_due(sim_);
+    snapshot_due(DischargePhase::fill);
+    sim_.step();
+    if (sim_.steps_done() % remove_every == 0) remove_departed();
+    maybe_progress(obs, DischargePhase::fill, static_cast<double>(inserter.inserted()) / static_cast<double>(target));
+  }
+  result.bodies_inserted = inserter.inserted();
+  result.fill_end_s = sim_.time_s();
+
+  // ---- settle ----
+  phase_change(DischargePhase::settle);
+  const std::uint64_t check_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.005 / dt));
+  const double settle_start = sim_.time_s();
+  while (true) {
+    sim_.step();
+    snapshot_due(DischargePhase::settle);
+    if (sim_.steps_done() % remove_every == 0) remove_departed();
+    if (sim_.steps_done() % check_every == 0) {
+      const double mean_ke =
+          sim_.kinetic_energy_J() / static_cast<double>(std::max<std::size_t>(1, sim_.num_bodies()));
+      if (mean_ke < settings_.settle_kinetic_energy_J && sim_.time_s() - settle_start > 0.05) {
+        result.settled = true;
+        break;
+      }
+      if (sim_.time_s() - settle_start >= settings_.max_settle_time_s) break;
+    }
+    maybe_progress(obs, DischargePhase::settle, 0.0);
+  }
+  result.settle_end_s = sim_.time_s();
+
+  // ---- rest ----
+  phase_change(DischargePhase::rest);
+  const double rest_end = sim_.time_s() + settings_.rest_time_s;
+  while (sim_.time_s() + 0.5 * dt < rest_end) {
+    sim_.step();
+    snapshot_due(DischargePhase::rest);
+    maybe_progress(obs, DischargePhase::rest, 1.0 - (rest_end - sim_.time_s()) / std::max(settings_.rest_time_s, dt));
+  }
+  result.charge_kg = 0.0;
+  for (std::size_t b = 0; b < sim_.num_bodies(); ++b) {
+    if (sim_.body_position(b).z() >= 0.0) result.charge_kg += sim_.body_mass(b);
+  }
+  if (obs.snapshot) obs.snapshot(sim_, DischargePhase::rest);
+
+  // ---- open and discharge ----
+  phase_change(DischargePhase::discharge);
+  removed_mass_kg_ = 0.0;
+  // Bodies already below the orifice plane before opening (none in a closed silo) do not count.
+  double baseline = discharged_mass_kg();
+  result.open_time_s = sim_.time_s();
+  if (settings_.gate == GateOpening::vanish) {
+    if (gate_wall_ >= 0) sim_.wall(gate_wall_).set_enabled(false);
+    if (gate_plane_ >= 0) sim_.plane(gate_plane_).enabled = false;
+  } else {
+    if (gate_wall_ >= 0) sim_.wall(gate_wall_).set_velocity(Vec3(settings_.gate_speed_m_s, 0.0, 0.0));
+    if (gate_plane_ >= 0) sim_.plane(gate_plane_).enabled = false;
+  }
+  double gate_travel = 0.0;
+  double next_sample = 0.0;
+  double last_change_time = 0.0, last_mass = 0.0;
+  const double charge = result.charge_kg;
+  while (true) {
+    sim_.step();
+    const double t = sim_.time_s() - result.open_time_s;
+    if (gate_wall_ >= 0 && sim_.wall(gate_wall_).enabled() && settings_.gate == GateOpening::slide) {
+      gate_travel += settings_.gate_speed_m_s * dt;
+      if (gate_travel >= settings_.gate_travel_m) {
+        sim_.wall(gate_wall_).set_velocity(Vec3::Zero());
+        sim_.wall(gate_wall_).set_enabled(false);
+      }
+    }
+    snapshot_due(DischargePhase::discharge);
+    if (sim_.steps_done() % remove_every == 0) remove_departed();
+    if (t + 0.5 * dt >= next_sample) {
+      const double m = discharged_mass_kg() - baseline;
+      const LoadCellSample sample{t, m};
+      result.load_cell.push_back(sample);
+      if (obs.load_cell) obs.load_cell(sample);
+      next_sample += settings_.load_cell_interval_s;
+      if (m > last_mass + 1e-12) {
+        last_mass = m;
+        last_change_time = t;
+      }
+      const double remaining = charge - m;
+      if (remaining <= settings_.empty_fraction * charge + 1e-9 * charge) {
+        result.emptied = true;
+        break;
+      }
+      if (t - last_change_time >= settings_.jam_time_s) {
+        result.jammed = true;
+        break;
+      }
+      if (t >= settings_.max_discharge_time_s) break;
+    }
+    maybe_progress(obs, DischargePhase::discharge, charge > 0 ? last_mass / charge : 0.0);
+  }
+  result.end_time_s = sim_.time_s();
+  result.discharged_kg = last_mass;
+  result.discharge_time_s = result.emptied || result.jammed ? last_change_time : sim_.time_s() - result.open_time_s;
+  result.flow_rate_kg_s = steady_flow_rate(result.load_cell, last_mass);
+  phase_change(DischargePhase::done);
+  if (obs.snapshot) obs.snapshot(sim_, DischargePhase::done);
+  return result;
+}
+
+}  // namespace silo::dem

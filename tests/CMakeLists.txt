@@ -1,0 +1,7 @@
+# GoogleTest suites, one folder per module. Each test is a physics or behaviour check that can fail.
+include(GoogleTest)
+add_subdirectory(dem)
+add_subdirectory(meshes)
+if(NOT SILO_DEM_ONLY)
+  add_subdirectory(app)
+endif()
