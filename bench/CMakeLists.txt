@@ -1,1 +1,8 @@
-# benchmarks
+# Benchmarks: programs that print figures, never pass/fail tests. deal.II-free (silo_dem and
+# silo_geometry only), so they build in the DEM-only configuration:
+#   cmake -S . -B build-bench -DCMAKE_BUILD_TYPE=Release -DSILO_DEM_ONLY=ON -DSILO_BUILD_TESTS=OFF
+#   cmake --build build-bench --target dem_throughput
+#   build-bench/bench/dem_throughput --quick
+# bench/run-dem-throughput does all of this and records the machine with the figures.
+add_executable(dem_throughput dem_throughput.cpp)
+target_link_libraries(dem_throughput PRIVATE silo_dem silo_geometry silo_warnings)

@@ -173,7 +173,7 @@ void Simulation::compute_forces_with() {
     //  - an edge or vertex belonging to a triangle that is touched on its face is dropped (on a
     //    flat or convex mesh it is the same contact seen from a neighbour);
     //  - contacts on one mesh whose normals differ by less than about 15 degrees are one contact
-    //    with a faceted smooth surface (the curved barrel), the deepest is kept; contacts in a real
+    //    with a faceted smooth surface (the curved barrel) and are merged; contacts in a real
     //    corner (the barrel-hopper crease, 35 degrees) stay separate.
     auto triangle_has_vertex = [&](const TriangleTouch& face, std::uint32_t v) {
       const auto& tri = walls_[face.wall].triangle(element_triangle_[face.element]);
@@ -203,13 +203,17 @@ void Simulation::compute_forces_with() {
       if (!touch[i].keep) continue;
       for (int j = i + 1; j < touching; ++j) {
         if (!touch[j].keep || touch[j].wall != touch[i].wall) continue;
-        if (touch[i].normal.dot(touch[j].normal) > same_surface_cos) {
-          if (touch[j].distance < touch[i].distance) {
-            touch[i].keep = false;
-            break;
-          }
-          touch[j].keep = false;
-        }
+        if (touch[i].normal.dot(touch[j].normal) <= same_surface_cos) continue;
+        // One contact with the smooth surface the facets stand for: the deeper one, with the
+        // overlap-weighted mean normal, so that the force turns continuously (radially on a
+        // barrel) as a sphere crosses the crease between two facets.
+        TriangleTouch& deep = touch[j].distance < touch[i].distance ? touch[j] : touch[i];
+        TriangleTouch& shallow = &deep == &touch[i] ? touch[j] : touch[i];
+        const Vec3 n = ((r - deep.distance) * deep.normal + (r - shallow.distance) * shallow.normal).normalized();
+        deep.normal = n;
+        deep.point = x - deep.distance * n;
+        shallow.keep = false;
+        if (!touch[i].keep) break;
       }
     }
 
