@@ -6,17 +6,13 @@ file(READ ${SILO_DEFAULT_CASE} SILO_DEFAULT_CASE_TEXT)
 configure_file(src/embedded_default_case.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_case.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SILO_DEFAULT_CASE})
 
-find_package(Git QUIET)
-set(SILO_GIT_COMMIT "unknown")
-if(GIT_FOUND)
-  execute_process(COMMAND ${GIT_EXECUTABLE} rev-parse --short=12 HEAD
-                  WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} OUTPUT_VARIABLE SILO_GIT_COMMIT
-                  OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-  if(NOT SILO_GIT_COMMIT)
-    set(SILO_GIT_COMMIT "unknown")
-  endif()
-endif()
-configure_file(src/version.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/version.cpp @ONLY)
+# The git commit is read at every build (not only at configure time), so --version and the manifest
+# name the commit the binary was built from.
+add_custom_target(silo_git_version
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake
+  BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
+  COMMENT "Reading the git commit")
 
 add_library(silo_app STATIC
   src/parameters.cpp
@@ -27,6 +23,7 @@ add_library(silo_app STATIC
   src/dem_driver.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_case.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
+add_dependencies(silo_app silo_git_version)
 target_include_directories(silo_app PUBLIC include)
 target_link_libraries(silo_app
   PUBLIC silo_dem silo_geometry nlohmann_json::nlohmann_json

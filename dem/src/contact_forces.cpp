@@ -58,7 +58,7 @@ void Simulation::compute_forces_with() {
   // ---- 1. particle-particle pairs: each pair writes only its own entries ----------------------
   const auto num_pairs = static_cast<std::int64_t>(pair_a_.size());
   std::uint64_t contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts)
+#pragma omp parallel for schedule(static) reduction(+ : contacts) if (num_pairs > parallel_threshold)
   for (std::int64_t ip = 0; ip < num_pairs; ++ip) {
     const auto p = static_cast<std::size_t>(ip);
     const std::uint32_t a = pair_a_[p], b = pair_b_[p];
@@ -109,7 +109,7 @@ void Simulation::compute_forces_with() {
   const auto num_spheres_i = static_cast<std::int64_t>(num_spheres());
   constexpr int slots = max_wall_contacts_per_sphere;
   std::uint64_t wall_contacts = 0, dropped = 0;
-#pragma omp parallel for schedule(static) reduction(+ : wall_contacts, dropped)
+#pragma omp parallel for schedule(static) reduction(+ : wall_contacts, dropped) if (num_spheres_i > parallel_threshold)
   for (std::int64_t is = 0; is < num_spheres_i; ++is) {
     const auto s = static_cast<std::size_t>(is);
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
@@ -318,7 +318,7 @@ void Simulation::compute_forces_with() {
   // ---- 3. per body: gravity, the sum of its spheres and their moments about the centre -------
   const auto num_bodies_i = static_cast<std::int64_t>(num_bodies());
   const Vec3 g = settings_.gravity_m_s2;
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (num_bodies_i > parallel_threshold)
   for (std::int64_t ib = 0; ib < num_bodies_i; ++ib) {
     const auto b = static_cast<std::size_t>(ib);
     const std::uint32_t first = body_first_sphere_[b];

@@ -41,7 +41,11 @@ std::size_t RainInserter::insert_due(Simulation& sim) {
   while (inserted_ < due) {
     bool placed = false;
     for (int attempt = 0; attempt < settings_.attempts_per_body && !placed; ++attempt) {
-      RandomStream random(settings_.seed, attempt_++);
+      // The body's own stream: keyed by the global id it will carry (and the attempt), not by a
+      // thread or a rank, so that a decomposed run draws the same numbers for the same body.
+      // A body that found no room in one step goes on with fresh draws in the next.
+      RandomStream random(settings_.seed, splitmix64(sim.next_body_id()) ^ attempts_for_body_++);
+      ++attempt_;
       // Uniform in the disc (radius ~ sqrt(u)) and in height.
       const double rho = region.radius_m * std::sqrt(random.uniform());
       const double phi = 2.0 * pi * random.uniform();
@@ -63,6 +67,7 @@ std::size_t RainInserter::insert_due(Simulation& sim) {
       }
       if (!free) continue;
       sim.add_body(shape_, centre, q, settings_.initial_velocity_m_s);
+      attempts_for_body_ = 0;
       placed = true;
     }
     if (!placed) break;  // the region is crowded: try again next step, once the bodies have fallen

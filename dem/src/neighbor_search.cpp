@@ -155,7 +155,7 @@ void Simulation::build_pair_list() {
   }
   pair_start_.assign(n + 1, 0);
 
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(threads) if (static_cast<std::int64_t>(n) > parallel_threshold)
   {
     const int t = omp_get_thread_num();
     const auto [begin, end] = chunk(n, omp_get_num_threads(), t);
@@ -284,7 +284,7 @@ void Simulation::build_wall_candidates() {
   }
   const int threads = omp_get_max_threads();
   std::vector<std::vector<std::uint32_t>> lists(threads);
-#pragma omp parallel num_threads(threads)
+#pragma omp parallel num_threads(threads) if (static_cast<std::int64_t>(n) > parallel_threshold)
   {
     const int t = omp_get_thread_num();
     const auto [begin, end] = chunk(n, omp_get_num_threads(), t);

@@ -131,7 +131,10 @@ GlobalId Simulation::add_body(int shape_index, const Vec3& position, const Quat&
   mass_.push_back(shape.mass_kg);
   inverse_mass_.push_back(1.0 / shape.mass_kg);
   inverse_inertia_.push_back(inverse_inertia);
-  force_.push_back(Vec3::Zero());
+  // Until the next force evaluation the body feels gravity only: a body is normally inserted
+  // clear of the others. Re-evaluating every force here instead would advance the tangential
+  // springs of all contacts twice in one step.
+  force_.push_back(shape.mass_kg * settings_.gravity_m_s2);
   torque_.push_back(Vec3::Zero());
   body_first_sphere_.push_back(static_cast<std::uint32_t>(sphere_body_.size()));
   body_num_spheres_.push_back(static_cast<std::uint32_t>(shape.spheres.size()));
@@ -152,7 +155,6 @@ GlobalId Simulation::add_body(int shape_index, const Vec3& position, const Quat&
     wall_slots_.resize(wall_slot_count_.size() * max_wall_contacts_per_sphere);
   }
   lists_valid_ = false;
-  forces_valid_ = false;
   return id;
 }
 
@@ -165,9 +167,8 @@ std::size_t Simulation::remove_bodies_if(const std::function<bool(std::size_t)>&
   const std::size_t removed = num_bodies() - keep.size();
   if (removed == 0) return 0;
   if (lists_valid_ && !history_saved_) save_pair_history();
-  apply_sphere_permutation(keep);
+  apply_sphere_permutation(keep);  // the kept bodies keep their forces (the removed ones are far)
   lists_valid_ = false;
-  forces_valid_ = false;
   return removed;
 }
 

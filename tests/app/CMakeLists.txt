@@ -5,4 +5,11 @@ target_link_libraries(test_app PRIVATE silo_app silo_dealii GTest::gtest_main si
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 vtk_module_autoinit(TARGETS test_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 target_compile_definitions(test_app PRIVATE SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app)
+gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# The `silo` command as a user runs it.
+add_executable(test_cli test_cli.cpp)
+target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json silo_warnings)
+target_compile_definitions(test_cli PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:silo>")
+add_dependencies(test_cli silo)
+gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "app;cli" ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

@@ -137,12 +137,12 @@ TEST(CoulombFriction, SlidingStartsWhereTanAngleEqualsMu) {
 /// A sphere rolling on a plane with type A resistance stops after d = 0.7 v0^2 / (mu_r g):
 /// the work of the constant torque mu_r r m g over the rolled angle d / r equals the kinetic
 /// energy of rolling (7/10) m v0^2.
-TEST(RollingResistance, TypeAStopsWhereMuRPredicts) {
-  const double mu_r = 0.043, v0 = 0.5, g = 9.81;
+/// Rolls a sphere on a plane from v0 (omega = v0 / r) until it stops; returns the distance.
+double rolling_stop_distance(RollingResistanceModel model, double mu_r, double v0) {
   auto settings = small_box_settings(2e-5);
   settings.domain_min_m = Vec3(-0.6, -0.05, -0.05);
   settings.domain_max_m = Vec3(0.6, 0.05, 0.05);
-  settings.rolling_resistance = RollingResistanceModel::constant_torque;
+  settings.rolling_resistance = model;
   Simulation sim(settings);
   const int m = sim.add_material({"bean", bean_density, 5e7, 0.25});
   const int w = sim.add_material(acrylic());
@@ -154,39 +154,21 @@ TEST(RollingResistance, TypeAStopsWhereMuRPredicts) {
   // Resting overlap m g / k first (so no bounce), rolling start v0, omega = v0 / r about +y.
   sim.add_body(s, Vec3(-0.5, 0, r - 2.5e-6), Quat::Identity(), Vec3(v0, 0, 0), Vec3(0, v0 / r, 0));
   const double x0 = sim.body_position(0).x();
-  double t = 0.0;
-  while (sim.body_velocity(0).x() > 1e-4 && t < 5.0) {
-    sim.step();
-    t += sim.time_step_s();
-  }
+  while (sim.body_velocity(0).x() > 1e-4 && sim.time_s() < 5.0) sim.step();
+  return sim.body_position(0).x() - x0;
+}
+
+TEST(RollingResistance, TypeAStopsWhereMuRPredicts) {
+  const double mu_r = 0.043, v0 = 0.5, g = 9.81;
   const double expected = 0.7 * v0 * v0 / (mu_r * g);
-  EXPECT_NEAR(sim.body_position(0).x() - x0, expected, 0.05 * expected);
+  EXPECT_NEAR(rolling_stop_distance(RollingResistanceModel::constant_torque, mu_r, v0), expected, 0.05 * expected);
 }
 
 TEST(RollingResistance, TypeCStopsWhereMuRPredicts) {
   // Once its spring is mobilised the EPSD torque is the same mu_r R F_n, so the same distance.
   const double mu_r = 0.043, v0 = 0.5, g = 9.81;
-  auto settings = small_box_settings(2e-5);
-  settings.domain_min_m = Vec3(-0.6, -0.05, -0.05);
-  settings.domain_max_m = Vec3(0.6, 0.05, 0.05);
-  settings.rolling_resistance = RollingResistanceModel::epsd;
-  Simulation sim(settings);
-  const int m = sim.add_material({"bean", bean_density, 5e7, 0.25});
-  const int w = sim.add_material(acrylic());
-  sim.set_interaction(m, m, {0.5, 0.3, mu_r});
-  sim.set_interaction(m, w, {0.5, 0.5, mu_r});
-  sim.add_plane(floor_plane(w));
-  const double r = 0.00394;
-  const int s = sim.add_shape(make_sphere_shape(2 * r, bean_density, m));
-  sim.add_body(s, Vec3(-0.5, 0, r - 2.5e-6), Quat::Identity(), Vec3(v0, 0, 0), Vec3(0, v0 / r, 0));
-  const double x0 = sim.body_position(0).x();
-  double t = 0.0;
-  while (sim.body_velocity(0).x() > 1e-4 && t < 5.0) {
-    sim.step();
-    t += sim.time_step_s();
-  }
   const double expected = 0.7 * v0 * v0 / (mu_r * g);
-  EXPECT_NEAR(sim.body_position(0).x() - x0, expected, 0.05 * expected);
+  EXPECT_NEAR(rolling_stop_distance(RollingResistanceModel::epsd, mu_r, v0), expected, 0.05 * expected);
 }
 
 TEST(EnergyConservation, UndampedSphereBounces100TimesWithin0p1Percent) {

@@ -1,6 +1,7 @@
 // Rain insertion: bodies appear at random, non-overlapping places in a region above the bed, at a
-// controlled rate, until a target count or mass. Positions and orientations come from counter-based
-// streams keyed by the attempt number, so a fill is reproducible from the seed alone.
+// controlled rate, until a target count or mass. Positions and orientations come from each body's
+// own counter-based stream, keyed by the seed, the body's global id and the placement attempt, so a
+// fill is reproducible from the seed alone.
 #pragma once
 
 #include "silo/dem/simulation.hpp"
@@ -46,7 +47,8 @@ private:
   std::uint64_t inserted_ = 0;
   double inserted_mass_kg_ = 0.0;
   double body_mass_kg_ = 0.0;
-  std::uint64_t attempt_ = 0;
+  std::uint64_t attempt_ = 0;            ///< placement attempts so far
+  std::uint64_t attempts_for_body_ = 0;  ///< attempts for the body being placed
 };
 
 }  // namespace silo::dem

@@ -66,6 +66,9 @@ struct NeighborStatistics {
 class Simulation {
 public:
   static constexpr int max_wall_contacts_per_sphere = 8;
+  /// Loops over fewer items than this run on one thread: forking a team costs more than it
+  /// saves for a handful of particles (and stalls on a machine whose cores are busy).
+  static constexpr std::int64_t parallel_threshold = 512;
 
   explicit Simulation(SimulationSettings settings);
 
@@ -84,6 +87,8 @@ public:
   GlobalId add_body(int shape, const Vec3& position_m, const Quat& orientation = Quat::Identity(),
                     const Vec3& velocity_m_s = Vec3::Zero(),
                     const Vec3& angular_velocity_rad_s = Vec3::Zero());
+  /// The global id the next body added will get.
+  GlobalId next_body_id() const { return next_body_id_; }
   /// Removes the bodies for which `predicate(body index)` is true; returns how many.
   std::size_t remove_bodies_if(const std::function<bool(std::size_t)>& predicate);
 

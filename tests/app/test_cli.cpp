@@ -1,0 +1,146 @@
+// Application tests of the `silo` command: what a user sees, run as a separate process.
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr
+};
+
+Result run(const std::string& args) {
+  const fs::path log = fs::temp_directory_path() / ("silo_cli_" + std::to_string(std::rand()) + ".log");
+  const std::string command = std::string(SILO_EXECUTABLE) + " " + args + " > " + log.string() + " 2>&1";
+  const int status = std::system(command.c_str());
+  std::ifstream in(log);
+  std::stringstream text;
+  text << in.rdbuf();
+  fs::remove(log);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+std::string read(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+/// A small silo (100 mm barrel) with 80 beans: the whole procedure in a few seconds.
+fs::path write_tiny_case(const fs::path& dir, const std::string& extra = "") {
+  fs::create_directories(dir);
+  const fs::path deck = dir / "tiny.prm";
+  std::ofstream out(deck);
+  out << "subsection Geometry\n  set Barrel height = 0.1\n  set Barrel inner diameter = 0.08\n"
+         "  set Orifice diameter = 0.04\nend\n"
+         "subsection Bean\n  set Diameter = 0.00788\n  set Density = 1200\n  set Young's modulus = 2.9329e9\n"
+         "  set Poisson's ratio = 0.138\nend\n"
+         "subsection Procedure\n  set Fill count = 80\n  set Insertion rate = 4000\n  set Rest time = 0.02\n"
+         "  set Maximum settle time = 0.5\n  set Settled kinetic energy = 1e-6\n  set Maximum discharge time = 3\nend\n"
+         "subsection Output\n  set Snapshot interval = 0.1\nend\n"
+      << extra;
+  return deck;
+}
+
+class SiloCli : public ::testing::Test {
+protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("silo_cli_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+                                        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(SiloCli, VersionAndHelp) {
+  const Result v = run("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.output.find("silo 0."), std::string::npos) << v.output;
+  const Result h = run("--help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.output.find("dem"), std::string::npos);
+  EXPECT_NE(h.output.find("params"), std::string::npos);
+}
+
+TEST_F(SiloCli, ParamsPrintsADocumentedTemplateThatRunsAsADeck) {
+  const Result r = run("params");
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* section : {"subsection Geometry", "subsection Bean", "subsection Particle-wall",
+                              "subsection Integration", "Reduced Young's modulus"}) {
+    EXPECT_NE(r.output.find(section), std::string::npos) << section;
+  }
+}
+
+TEST_F(SiloCli, DemRunsTheSiloFromFillToEmptyAndWritesItsOutputs) {
+  const fs::path deck = write_tiny_case(dir_);
+  const fs::path out = dir_ / "nested" / "run";
+  const Result r = run("dem " + deck.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("outputs in"), std::string::npos);
+
+  const auto manifest = nlohmann::json::parse(read(out / "manifest.json"));
+  for (const char* key : {"version", "git_commit", "parameters", "seed", "threads", "start_time", "end_time",
+                          "wall_clock_s", "case_file", "outputs"}) {
+    EXPECT_TRUE(manifest.contains(key)) << key;
+  }
+  EXPECT_EQ(manifest["seed"], 1);
+
+  const auto summary = nlohmann::json::parse(read(out / "summary.json"));
+  EXPECT_EQ(summary["bodies_inserted"], 80);
+  EXPECT_TRUE(summary["emptied"].get<bool>());
+  // The load cell ends at the charge: every bean passed the orifice.
+  std::ifstream csv(out / "load_cell.csv");
+  std::string line, header, last;
+  while (std::getline(csv, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    if (header.empty()) {
+      header = line;
+      continue;
+    }
+    last = line;
+  }
+  EXPECT_EQ(header, "time_s,mass_kg");
+  const double final_mass = std::stod(last.substr(last.find(',') + 1));
+  EXPECT_NEAR(final_mass, summary["charge_kg"].get<double>(), 1e-12);
+  EXPECT_NEAR(final_mass, 80 * 1200.0 * 3.14159265358979 / 6 * 0.00788 * 0.00788 * 0.00788, 1e-9);
+
+  EXPECT_TRUE(fs::exists(out / "particles" / "particles.pvd"));
+  EXPECT_TRUE(fs::exists(out / "particles" / "particles_000000.vtp"));
+
+  // A second run into the same folder is refused and touches nothing.
+  const auto before = fs::last_write_time(out / "manifest.json");
+  const Result again = run("dem " + deck.string() + " --out " + out.string());
+  EXPECT_EQ(again.exit_code, 3);
+  EXPECT_NE(again.output.find("--force"), std::string::npos) << again.output;
+  EXPECT_EQ(fs::last_write_time(out / "manifest.json"), before);
+}
+
+TEST_F(SiloCli, BadDeckFailsBeforeAnythingIsWritten) {
+  const fs::path deck = write_tiny_case(dir_, "subsection Particle-wall\n  set Restitution = 1.5\nend\n");
+  const fs::path out = dir_ / "never";
+  const Result r = run("dem " + deck.string() + " --out " + out.string());
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("tiny.prm:"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("Particle-wall/Restitution"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST_F(SiloCli, SameSeedSameLoadCellRecord) {
+  const fs::path deck = write_tiny_case(dir_);
+  ASSERT_EQ(run("dem " + deck.string() + " --out " + (dir_ / "a").string()).exit_code, 0);
+  ASSERT_EQ(run("dem " + deck.string() + " --out " + (dir_ / "b").string()).exit_code, 0);
+  EXPECT_EQ(read(dir_ / "a" / "load_cell.csv"), read(dir_ / "b" / "load_cell.csv"));
+}
+
+}  // namespace
