@@ -7,4 +7,4 @@ target_link_libraries(test_meshes PRIVATE silo_geometry GTest::gtest_main silo_w
 # The committed reference meshes, checked against the generator.
 target_compile_definitions(test_meshes PRIVATE
   SILO_REFERENCE_MESH_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../../meshes/reference")
-gtest_discover_tests(test_meshes PROPERTIES LABELS "meshes;unit" ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+gtest_discover_tests(test_meshes PROPERTIES LABELS meshes ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
