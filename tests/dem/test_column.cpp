@@ -95,6 +95,7 @@ TEST(SettledColumn, WallAndFloorCarryTheWeightAndThePressureSaturatesAsJanssen) 
   // Janssen's K by its definition, p_h / p_v, with the mean vertical stress at each bin from the
   // equilibrium of the slice above it: weight of the beans above minus the wall friction above.
   const double cross_section = pi * radius * radius;
+  std::vector<double> vertical_stress(bins, 0.0);
   double k_sum = 0.0;
   int k_count = 0;
   for (int b = 1; b < bins - 1; ++b) {
@@ -106,9 +107,33 @@ TEST(SettledColumn, WallAndFloorCarryTheWeightAndThePressureSaturatesAsJanssen) 
     double friction_above = 0.5 * shear[b];
     for (int c = b + 1; c < bins; ++c) friction_above += shear[c];
     const double p_v = (weight_above - friction_above) / cross_section;
+    vertical_stress[b] = p_v;
     k_sum += normal[b] / area[b] / p_v;
     ++k_count;
   }
+
+  // The wall loads agree with the stress inside the bed. Love's formula, sigma = 1/V sum f (x) l
+  // over the sphere pairs whose midpoint lies in a slice (wall contacts left out), gives the mean
+  // horizontal stress next to the wall and the mean vertical stress across the slice: summed over
+  // the slices they match the wall pressure and the equilibrium p_v within 15 % (a slice holds a
+  // few hundred contacts; the missing wall-contact term is a few per cent).
+  double sum_wall_p_h = 0.0, sum_love_h = 0.0, sum_love_v = 0.0, sum_p_v = 0.0, love_k = 0.0;
+  for (int b = 1; b < bins - 1; ++b) {
+    const double z_lo = b * bin_height, z_hi = (b + 1) * bin_height;
+    Mat3 love = Mat3::Zero();
+    sim.for_each_contact([&](std::size_t a, std::size_t c, const Vec3& f) {
+      const Vec3 mid = 0.5 * (sim.sphere_position(a) + sim.sphere_position(c));
+      if (mid.z() >= z_lo && mid.z() < z_hi) love += f * (sim.sphere_position(a) - sim.sphere_position(c)).transpose();
+    });
+    love /= cross_section * bin_height;
+    sum_wall_p_h += normal[b] / area[b];
+    sum_love_h += 0.5 * (love(0, 0) + love(1, 1));
+    sum_love_v += love(2, 2);
+    sum_p_v += vertical_stress[b];
+    love_k += 0.5 * (love(0, 0) + love(1, 1)) / love(2, 2) / (bins - 2);
+  }
+  EXPECT_NEAR(sum_love_h, sum_wall_p_h, 0.15 * sum_wall_p_h);
+  EXPECT_NEAR(sum_love_v, sum_p_v, 0.15 * sum_p_v);
 
   // Janssen (REFERENCE.md): p(z) = gamma R / (2 mu_w) (1 - exp(-z / z0)), z0 = R / (2 K mu_w), with
   // the bulk unit weight gamma of the bed and the friction the wall actually mobilises. One free
@@ -134,14 +159,17 @@ TEST(SettledColumn, WallAndFloorCarryTheWeightAndThePressureSaturatesAsJanssen) 
   const double r_squared = 1.0 - best_sse / sst;
   const double z0 = radius / (2.0 * best_k * mu_mobilised);
   std::printf("column: top %.3f m, weight %.3f N, wall %.3f N, floor %.3f N; mu_w,mob %.3f, K %.3f, z0 %.3f m, "
-              "p_inf %.0f Pa, R2 %.3f; mean p_h / p_v %.2f\n",
-              top, weight, -wall.z(), -floor.z(), mu_mobilised, best_k, z0, p_janssen, r_squared, k_sum / k_count);
+              "p_inf %.0f Pa, R2 %.3f; mean p_h / p_v %.2f; in the bed (Love) K %.2f, sum p_h wall %.0f / bed %.0f Pa, "
+              "sum p_v equilibrium %.0f / bed %.0f Pa\n",
+              top, weight, -wall.z(), -floor.z(), mu_mobilised, best_k, z0, p_janssen, r_squared, k_sum / k_count,
+              love_k, sum_wall_p_h, sum_love_h, sum_p_v, sum_love_v);
   EXPECT_GT(mu_mobilised, 0.1);  // the wall friction is mobilised upwards on the beans
   EXPECT_GT(r_squared, 0.5);     // Janssen's curve explains most of the scatter of the profile
   EXPECT_LT(z0, top);            // and the pressure saturates within the column
   // K lies between Rankine's active value for the beans' friction and the isotropic (fluid) 1.
-  // This column gives K = 0.89 (and p_h / p_v = 0.90 bin by bin), above the 0.3-0.8 usually
-  // quoted for grains in wide silos: a 7.6-diameter column of monodisperse spheres.
+  // This column gives K = 0.90 (p_h / p_v bin by bin 1.04, Love's K inside the bed 0.9-1.0), above
+  // the 0.3-0.8 usually quoted for grains in wide silos: the poured, monodisperse sphere bed itself
+  // is that isotropic; the wall merely reports it (checked above).
   const double phi = std::atan(0.3);
   EXPECT_GT(best_k, (1.0 - std::sin(phi)) / (1.0 + std::sin(phi)));
   EXPECT_LT(best_k, 1.0);

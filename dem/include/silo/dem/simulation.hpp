@@ -156,6 +156,15 @@ public:
   Vec3 angular_momentum_about_origin() const;
   double total_mass_kg() const;
 
+  /// Visits every touching sphere pair of the last force evaluation with the force on sphere a
+  /// (b receives the opposite): what a coarse-graining of the contact stress needs.
+  template <typename Visitor>
+  void for_each_contact(Visitor&& visit) const {
+    for (std::size_t p = 0; p < pair_a_.size(); ++p) {
+      if (pair_force_[p].squaredNorm() > 0.0) visit(pair_a_[p], pair_b_[p], pair_force_[p]);
+    }
+  }
+
   const NeighborStatistics& neighbor_statistics() const { return stats_; }
   double skin_m() const { return skin_; }
   /// Largest dt / dt_R over the particle shapes (dt_R of their smallest sphere).
