@@ -492,7 +492,6 @@ std::vector<Measurement> run_silo(const ReferenceCase& rc, const Options& o) {
     p.gate = dem::GateOpening::slide;
     p.gate_speed_m_s = rc.gate_speed_m_s;
     p.gate_travel_m = 1.5 * geo.orifice_diameter_m + 0.01;
-    p.orifice_radius_m = geo.orifice_radius_m();
     p.removal_z_m = rc.removal_z_m;
     p.max_discharge_time_s = rc.max_discharge_time_s;
     p.jam_time_s = rc.jam_time_s;

@@ -112,7 +112,6 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
   p.gate = proc.gate == "vanish" ? dem::GateOpening::vanish : dem::GateOpening::slide;
   p.gate_speed_m_s = proc.gate_speed_m_s;
   p.gate_travel_m = 1.5 * geo.orifice_diameter_m + 0.01;
-  p.orifice_radius_m = geo.orifice_radius_m();
   p.removal_z_m = removal_z;
   p.max_discharge_time_s = proc.max_discharge_time_s;
   p.jam_time_s = proc.jam_time_s;

@@ -37,6 +37,8 @@ public:
   bool done() const;
   std::uint64_t inserted() const { return inserted_; }
   double inserted_mass_kg() const { return inserted_mass_kg_; }
+  /// Placement attempts so far: inserted() / attempts() tells how crowded the region was.
+  std::uint64_t attempts() const { return attempt_; }
   /// The count the target amounts to for bodies of mass `body_mass_kg`.
   std::uint64_t target_count(double body_mass_kg) const;
 

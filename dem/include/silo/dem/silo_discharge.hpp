@@ -26,7 +26,6 @@ struct SiloDischargeSettings {
   GateOpening gate = GateOpening::slide;
   double gate_speed_m_s = 0.5;
   double gate_travel_m = 0.1;       ///< the sliding gate is removed after this travel
-  double orifice_radius_m = 0.02;
   double removal_z_m = -0.1;        ///< bodies below this height have left the rig
   double max_discharge_time_s = 60.0;
   double jam_time_s = 2.0;          ///< no body through the orifice for this long: jammed

@@ -1,0 +1,6 @@
+add_executable(test_fem
+  test_shell_mesh.cpp)
+target_link_libraries(test_fem PRIVATE silo_fem silo_dealii GTest::gtest_main silo_warnings
+  silo_sanitizers)
+gtest_discover_tests(test_fem DISCOVERY_TIMEOUT 120 PROPERTIES LABELS fem
+  ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
