@@ -1,4 +1,4 @@
-# silo_fem: the deal.II shell model of the barrel and hopper (issue 3). So far: the midsurface mesh
+# silo_fem: the deal.II shell model of the barrel and hopper. So far: the midsurface mesh
 # (shell_mesh), its exact cone manifold, and the wall identity of a midsurface point. Knows nothing of
 # particles: its geometry comes from silo_geometry.
 add_library(silo_fem STATIC

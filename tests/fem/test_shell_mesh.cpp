@@ -127,11 +127,12 @@ TEST(ShellMesh, AreaConvergesToTheClosedForm) {
       errors.push_back(error);
     }
     EXPECT_LT(errors.back(), 1e-6);
-    // A degree-3 mapping of a circle: the area errs like h^4 (interpolation error h^4 of the
-    // position; the odd terms cancel by symmetry, observed rate about 6 on these meshes).
+    // The meridians are straight, so only the circumferential arcs carry an error. A degree-p
+    // mapping places points to h^(p+1); the area converges faster: observed 6.0 = 2p for p = 3 on
+    // these meshes. The bound 5 fails a linear mapping (rate 2) or a flat refinement (rate 0).
     for (std::size_t i = 1; i < errors.size(); ++i) {
       if (errors[i] < 1e-13) break;  // round-off
-      EXPECT_GT(std::log2(errors[i - 1] / errors[i]), 3.5) << "refinement " << i;
+      EXPECT_GT(std::log2(errors[i - 1] / errors[i]), 5.0) << "refinement " << i;
     }
   }
 }
@@ -211,15 +212,26 @@ TEST(ShellMesh, ConformingAcrossTheCrease) {
     silo::fem::make_shell_midsurface(g, resolution, tria);
     const unsigned int n_ring = 12u << r;  // cells around the circumference
     EXPECT_FALSE(tria.has_hanging_nodes());
-    // No two vertices at the same place.
+    // No two vertices at the same place: merging duplicates over the active cells keeps them all.
     std::vector<dealii::Point<3>> vertices = tria.get_vertices();
-    std::vector<dealii::CellData<2>> no_cells;
+    std::vector<dealii::CellData<2>> cells;
+    for (const auto& cell : tria.active_cell_iterators()) {
+      dealii::CellData<2> data;
+      data.vertices.resize(4);
+      for (const unsigned int v : cell->vertex_indices()) data.vertices[v] = cell->vertex_index(v);
+      cells.push_back(data);
+    }
     dealii::SubCellData no_subcells;
     std::vector<unsigned int> considered(vertices.size());
     for (unsigned int i = 0; i < considered.size(); ++i) considered[i] = i;
-    dealii::GridTools::delete_duplicated_vertices(vertices, no_cells, no_subcells, considered,
-                                                  1e-9);
-    EXPECT_EQ(vertices.size(), tria.n_vertices());
+    dealii::GridTools::delete_duplicated_vertices(vertices, cells, no_subcells, considered, 1e-9);
+    EXPECT_EQ(vertices.size(), tria.n_used_vertices());
+    // Coarse: one ring of n_c vertices per height, the crease ring once.
+    if (r == 0) {
+      const silo::fem::MeridionalCells n =
+          silo::fem::meridional_cells(silo::fem::shell_midsurface(g), resolution);
+      EXPECT_EQ(tria.n_vertices(), 12u * (n.barrel + n.hopper + 1));
+    }
     // Boundary faces: exactly the two rims.
     unsigned int boundary_faces = 0;
     unsigned int crease_faces_seen = 0;  // each crease face from both sides
