@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace silo::dem {
 namespace {
@@ -57,6 +58,30 @@ void Simulation::compute_forces_with() {
 
   // ---- 1. particle-particle pairs: each pair writes only its own entries ----------------------
   const auto num_pairs = static_cast<std::int64_t>(pair_a_.size());
+  // Two clumps touching through n sphere pairs with (nearly) parallel normals act like one contact
+  // of n parallel springs: each must damp with m* / n for the pair of bodies to rebound with the
+  // input restitution (sum of n dampers 2 sqrt(5/6) beta sqrt(S m* / n) = one damper of n S).
+  // The normals of this step come first, in a pass of their own (read-only in the force loop).
+  constexpr double parallel_cos = 0.95;
+  if (has_clumps_) {
+#pragma omp parallel for schedule(static) if (num_pairs > parallel_threshold)
+    for (std::int64_t ip = 0; ip < num_pairs; ++ip) {
+      const auto p = static_cast<std::size_t>(ip);
+      const Vec3 d = sphere_position_[pair_a_[p]] - sphere_position_[pair_b_[p]];
+      const double reach = sphere_radius_[pair_a_[p]] + sphere_radius_[pair_b_[p]];
+      const double dist_sq = d.squaredNorm();
+      pair_touch_normal_[p] = dist_sq < reach * reach ? Vec3(d / std::sqrt(dist_sq)) : Vec3(Vec3::Zero());
+    }
+  }
+  auto parallel_pair_contacts = [&](std::size_t p, const Vec3& n) {
+    const std::uint32_t g = pair_group_of_[p];
+    int count = 1;
+    for (std::uint32_t i = pair_group_start_[g]; i < pair_group_start_[g + 1]; ++i) {
+      const std::uint32_t q = pair_group_members_[i];
+      if (q != p && pair_touch_normal_[q].dot(n) > parallel_cos) ++count;
+    }
+    return count;
+  };
   std::uint64_t contacts = 0;
 #pragma omp parallel for schedule(static) reduction(+ : contacts) if (num_pairs > parallel_threshold)
   for (std::int64_t ip = 0; ip < num_pairs; ++ip) {
@@ -90,6 +115,7 @@ void Simulation::compute_forces_with() {
     k.effective_radius_m = ra * rb / reach;
     const double ma = mass_[body_a], mb = mass_[body_b];
     k.effective_mass_kg = ma * mb / (ma + mb);
+    if (has_clumps_) k.effective_mass_kg /= parallel_pair_contacts(p, n);
     const double ia = rolling_inertia_of(ma, ra), ib = rolling_inertia_of(mb, rb);
     k.rolling_inertia_kg_m2 = ia * ib / (ia + ib);
 
@@ -106,6 +132,16 @@ void Simulation::compute_forces_with() {
   stats_.contacts = contacts;
 
   // ---- 2. per sphere: gather its pairs in a fixed order, then its wall contacts -------------
+  // The same sharing for a clump resting on a wall with several spheres; their normals are taken
+  // from the last step (the slots are rewritten in the loop below).
+  if (has_clumps_) snapshot_body_wall_normals();
+  auto parallel_wall_contacts = [&](std::size_t s, std::uint32_t body, const Vec3& n) {
+    int count = 1;
+    for (std::uint32_t i = body_wall_start_[body]; i < body_wall_start_[body + 1]; ++i) {
+      if (body_wall_sphere_[i] != s && body_wall_normal_[i].dot(n) > parallel_cos) ++count;
+    }
+    return count;
+  };
   const auto num_spheres_i = static_cast<std::int64_t>(num_spheres());
   constexpr int slots = max_wall_contacts_per_sphere;
   std::uint64_t wall_contacts = 0, dropped = 0;
@@ -251,6 +287,7 @@ void Simulation::compute_forces_with() {
       k.relative_angular_velocity = angular_velocity_[body];
       k.effective_radius_m = r;
       k.effective_mass_kg = mass_[body];
+      if (has_clumps_ && body_num_spheres_[body] > 1) k.effective_mass_kg /= parallel_wall_contacts(s, body, n);
       k.rolling_inertia_kg_m2 = rolling_inertia_of(mass_[body], r);
       const PairCoefficients& coeff = pair_table_(sphere_material_[s], material);
       ContactHistory history = history_in;
@@ -330,6 +367,23 @@ void Simulation::compute_forces_with() {
     }
     force_[b] = f;
     torque_[b] = t;
+  }
+}
+
+void Simulation::snapshot_body_wall_normals() {
+  const std::size_t bodies = num_bodies();
+  body_wall_start_.assign(bodies + 1, 0);
+  for (std::size_t s = 0; s < num_spheres(); ++s) body_wall_start_[sphere_body_[s] + 1] += wall_slot_count_[s];
+  std::partial_sum(body_wall_start_.begin(), body_wall_start_.end(), body_wall_start_.begin());
+  body_wall_sphere_.resize(body_wall_start_.back());
+  body_wall_normal_.resize(body_wall_start_.back());
+  std::vector<std::uint32_t>::size_type next = 0;
+  for (std::size_t s = 0; s < num_spheres(); ++s) {  // spheres are contiguous per body
+    for (int k = 0; k < wall_slot_count_[s]; ++k) {
+      body_wall_sphere_[next] = static_cast<std::uint32_t>(s);
+      body_wall_normal_[next] = wall_slots_[s * max_wall_contacts_per_sphere + k].normal;
+      ++next;
+    }
   }
 }
 

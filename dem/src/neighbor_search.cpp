@@ -233,6 +233,32 @@ void Simulation::build_pair_list() {
   pair_torque_a_.resize(total);
   pair_torque_b_.resize(total);
   stats_.pairs = total;
+  if (has_clumps_) build_pair_groups();
+}
+
+void Simulation::build_pair_groups() {
+  // Group the sphere pairs by the pair of bodies they join (two clumps can touch through several
+  // sphere pairs at once). Sorted by (body a, body b, pair index): deterministic.
+  const std::size_t total = pair_a_.size();
+  std::vector<std::uint32_t> order(total);
+  std::iota(order.begin(), order.end(), 0u);
+  auto key = [&](std::uint32_t p) {
+    const std::uint64_t ba = sphere_body_[pair_a_[p]], bb = sphere_body_[pair_b_[p]];
+    return (std::min(ba, bb) << 32) | std::max(ba, bb);
+  };
+  std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
+    const auto kx = key(x), ky = key(y);
+    return kx != ky ? kx < ky : x < y;
+  });
+  pair_group_of_.resize(total);
+  pair_group_start_.clear();
+  pair_group_members_ = order;
+  for (std::size_t i = 0; i < total; ++i) {
+    if (i == 0 || key(order[i]) != key(order[i - 1])) pair_group_start_.push_back(static_cast<std::uint32_t>(i));
+    pair_group_of_[order[i]] = static_cast<std::uint32_t>(pair_group_start_.size() - 1);
+  }
+  pair_group_start_.push_back(static_cast<std::uint32_t>(total));
+  pair_touch_normal_.assign(total, Vec3::Zero());
 }
 
 void Simulation::bin_wall_triangles() {

@@ -64,6 +64,7 @@ int Simulation::add_shape(const BodyShape& shape) {
     throw std::invalid_argument("shape '" + shape.name + "' has no mass");
   }
   shapes_.push_back(shape);
+  has_clumps_ = has_clumps_ || !shape.is_single_sphere();
   for (const auto& s : shape.spheres) max_sphere_radius_ = std::max(max_sphere_radius_, s.radius_m);
   grid_ready_ = false;
   lists_valid_ = false;

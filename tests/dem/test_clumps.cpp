@@ -591,5 +591,65 @@ TEST(ClumpResting, FlatClumpOnAPlaneCarriesItsWeight) {
   }
 }
 
+/// A flat triangle of three touching spheres, face down (normal along z in the world).
+BodyShape flat_triangle_clump(double r, int material) {
+  const double a = 2.0 * r / std::sqrt(3.0);
+  std::vector<ClumpSphere> spheres;
+  for (int k = 0; k < 3; ++k) {
+    const double phi = 2.0 * pi * k / 3.0;
+    spheres.push_back({Vec3(a * std::cos(phi), a * std::sin(phi), 0.0), r});
+  }
+  return make_clump_shape(spheres, 1200.0, material);
+}
+
+TEST(ClumpRestitution, FlatClumpLandingOnThreeSpheresReboundsWithTheInputRestitution) {
+  // Three simultaneous parallel contacts share the damping (m* / 3 each): the body rebounds with
+  // the input e, as a single sphere does. Without the sharing it came back with 0.28 for 0.5.
+  for (const double e : {0.3, 0.5, 0.8}) {
+    SimulationSettings settings;
+    settings.time_step_s = 1e-6;
+    settings.gravity_m_s2 = Vec3::Zero();
+    settings.rolling_resistance = RollingResistanceModel::none;
+    settings.domain_min_m = Vec3::Constant(-0.05);
+    settings.domain_max_m = Vec3::Constant(0.05);
+    Simulation sim(settings);
+    const int m = sim.add_material({"bean", 1200.0, 5e7, 0.25});
+    const int w = sim.add_material(testing::acrylic());
+    sim.set_interaction(m, m, {e, 0.3, 0.0});
+    sim.set_interaction(m, w, {e, 0.3, 0.0});
+    sim.add_plane(testing::floor_plane(w));
+    const double r = 0.004, v = 0.5;
+    const BodyShape shape = flat_triangle_clump(r, m);
+    sim.add_body(sim.add_shape(shape), Vec3(0, 0, r + 1e-5), shape.principal_to_description, Vec3(0, 0, -v));
+    while (sim.body_velocity(0).z() < 0.0 || sim.body_position(0).z() < r) sim.step();
+    EXPECT_NEAR(sim.body_velocity(0).z() / v, e, 0.02 * e) << "input e = " << e;
+  }
+}
+
+TEST(ClumpRestitution, TwoFlatClumpsMeetingFaceToFaceReboundWithTheInputRestitution) {
+  const double e = 0.5;
+  SimulationSettings settings;
+  settings.time_step_s = 1e-6;
+  settings.gravity_m_s2 = Vec3::Zero();
+  settings.rolling_resistance = RollingResistanceModel::none;
+  settings.domain_min_m = Vec3::Constant(-0.05);
+  settings.domain_max_m = Vec3::Constant(0.05);
+  Simulation sim(settings);
+  const int m = sim.add_material({"bean", 1200.0, 5e7, 0.25});
+  sim.set_interaction(m, m, {e, 0.3, 0.0});
+  const double r = 0.004, v = 0.5;
+  const BodyShape shape = flat_triangle_clump(r, m);
+  const int s = sim.add_shape(shape);
+  // Stacked along z, sphere over sphere, closing at 2 v.
+  sim.add_body(s, Vec3(0, 0, -r - 1e-5), shape.principal_to_description, Vec3(0, 0, v));
+  sim.add_body(s, Vec3(0, 0, r + 1e-5), shape.principal_to_description, Vec3(0, 0, -v));
+  auto gap_rate = [&] {
+    const std::size_t top = sim.body_position(0).z() > sim.body_position(1).z() ? 0 : 1;
+    return sim.body_velocity(top).z() - sim.body_velocity(1 - top).z();
+  };
+  while (gap_rate() < 0.0 || std::abs(sim.body_position(0).z() - sim.body_position(1).z()) < 2 * r) sim.step();
+  EXPECT_NEAR(gap_rate() / (2 * v), e, 0.02 * e);
+}
+
 }  // namespace
 }  // namespace silo::dem

@@ -198,6 +198,8 @@ private:
   void accumulate_wall_loads(bool accumulate_impulses);
   void build_pair_table();
   void setup_grid();
+  void build_pair_groups();
+  void snapshot_body_wall_normals();
 
   void check_time_step();
   void apply_sphere_permutation(const std::vector<std::uint32_t>& new_to_old_body);
@@ -266,6 +268,14 @@ private:
   std::vector<ContactHistory> pair_history_;
   std::vector<Vec3> pair_force_, pair_torque_a_, pair_torque_b_;
   std::vector<std::uint32_t> reverse_start_, reverse_pair_;  // pairs in which a sphere is b
+  // Clumps only: the pairs between the same two bodies (CSR over groups), and this step's normal
+  // of each touching pair (zero when apart), to share the damping among parallel contacts.
+  std::vector<std::uint32_t> pair_group_of_, pair_group_start_, pair_group_members_;
+  std::vector<Vec3> pair_touch_normal_;
+  // Clumps only: last step's wall-contact normals of each body (CSR by body) with their sphere.
+  std::vector<std::uint32_t> body_wall_start_, body_wall_sphere_;
+  std::vector<Vec3> body_wall_normal_;
+  bool has_clumps_ = false;
   // History saved across a rebuild, keyed by sphere global ids (CSR by the smaller id).
   std::vector<std::uint32_t> saved_start_;
   std::vector<GlobalId> saved_partner_;
