@@ -129,13 +129,16 @@ SiloSystem make_silo_system(const ReferenceCase& rc, double domain_top_z_m) {
 
   const int m_bean =
       sim.add_material({"soybean 12 %", rc.bean_density_kg_m3, rc.bean_youngs_reduced_Pa, rc.bean_poisson});
-  const int m_wall = sim.add_material({"acrylic wall", rc.wall_density_kg_m3, rc.wall_youngs_Pa, rc.wall_poisson});
+  const int m_wall =
+      sim.add_material({"acrylic wall", rc.wall_density_kg_m3, rc.wall_youngs_Pa, rc.wall_poisson});
   sim.set_interaction(m_bean, m_bean, rc.particle_particle);
   sim.set_interaction(m_bean, m_wall, rc.particle_wall);
-  s.bean_shape = sim.add_shape(dem::make_sphere_shape(rc.bean_diameter_m, rc.bean_density_kg_m3, m_bean, "soybean"));
+  s.bean_shape =
+      sim.add_shape(dem::make_sphere_shape(rc.bean_diameter_m, rc.bean_density_kg_m3, m_bean, "soybean"));
   geometry::WallMeshResolution resolution;
   resolution.circumferential_segments = rc.circumferential_segments;
-  s.silo_wall = sim.add_wall(dem::TriangleMeshWall("silo wall", geometry::generate_wall_mesh(geo, resolution), m_wall));
+  s.silo_wall =
+      sim.add_wall(dem::TriangleMeshWall("silo wall", geometry::generate_wall_mesh(geo, resolution), m_wall));
   s.gate_wall = sim.add_wall(dem::TriangleMeshWall("gate", geometry::generate_gate_mesh(geo, 0.0), m_wall));
   return s;
 }
@@ -151,9 +154,9 @@ struct Options {
   bool run_bed = true;
   bool run_silo = true;
   bool quick = false;
-  int setup_threads = 0;           ///< 0: the largest of `threads`
-  double lattice_spacing = 1.1;    ///< bed lattice spacing, in bean diameters
-  double lattice_jitter = 0.045;   ///< bed lattice jitter amplitude, in bean diameters
+  int setup_threads = 0;          ///< 0: the largest of `threads`
+  double lattice_spacing = 1.1;   ///< bed lattice spacing, in bean diameters
+  double lattice_jitter = 0.045;  ///< bed lattice jitter amplitude, in bean diameters
 };
 
 const char* usage_text =
@@ -271,12 +274,12 @@ Options parse_options(int argc, char** argv) {
 struct Measurement {
   std::string workload;
   int threads = 1;
-  std::uint64_t particles = 0;     ///< bed: beans; silo: beans filled
+  std::uint64_t particles = 0;  ///< bed: beans; silo: beans filled
   std::uint64_t steps = 0;
-  double particle_steps = 0.0;     ///< sum over the timed steps of the bodies present
+  double particle_steps = 0.0;  ///< sum over the timed steps of the bodies present
   double wall_s = 0.0;
-  std::string extra;               ///< further key=value pairs for the machine-readable line
-  std::string note;                ///< free text for the table
+  std::string extra;  ///< further key=value pairs for the machine-readable line
+  std::string note;   ///< free text for the table
   double rate() const { return wall_s > 0.0 ? particle_steps / wall_s : 0.0; }
 };
 
@@ -303,8 +306,9 @@ void print_machine_line(const Measurement& m) {
 /// so no two beans overlap), each bean clear of the facetted wall and of the gate. The lattice is
 /// loose (packing fraction about 0.39 at 1.1 d) and jittered so that the columns buckle when they
 /// land and the bed packs randomly (about 4 bean contacts per bean) rather than as a crystal.
-std::vector<Vec3> lattice_in_silo(const geometry::SiloGeometry& geo, unsigned int segments, std::uint64_t count,
-                                  double diameter, double spacing, double jitter, std::uint64_t seed) {
+std::vector<Vec3> lattice_in_silo(const geometry::SiloGeometry& geo, unsigned int segments,
+                                  std::uint64_t count, double diameter, double spacing, double jitter,
+                                  std::uint64_t seed) {
   const double radius = 0.5 * diameter;
   const double clearance = radius + 0.5e-3 + std::sqrt(3.0) * jitter;
   const double apothem = std::cos(dem::pi / static_cast<double>(segments));  // facets lie inside the circle
@@ -340,11 +344,11 @@ std::vector<Vec3> lattice_in_silo(const geometry::SiloGeometry& geo, unsigned in
 struct SettledBed {
   SiloSystem system;
   double setup_wall_s = 0.0;
-  double settle_time_s = 0.0;     ///< simulated
+  double settle_time_s = 0.0;  ///< simulated
   double mean_ke_J = 0.0;
   bool settled = false;
   double bed_top_z_m = 0.0;
-  std::uint64_t escaped = 0;      ///< beans outside the silo after settling (should be 0)
+  std::uint64_t escaped = 0;  ///< beans outside the silo after settling (should be 0)
 };
 
 SettledBed build_settled_bed(const ReferenceCase& rc, const Options& o, int setup_threads) {
@@ -357,7 +361,8 @@ SettledBed build_settled_bed(const ReferenceCase& rc, const Options& o, int setu
   // over the open top of the barrel.
   const double capacity = 0.6 * geo.inner_volume_below(geo.top_z_m()) / bean_volume;
   if (static_cast<double>(beans) > capacity) {
-    throw std::invalid_argument("--beans " + std::to_string(beans) + " does not fit the reference silo (about " +
+    throw std::invalid_argument("--beans " + std::to_string(beans) +
+                                " does not fit the reference silo (about " +
                                 std::to_string(static_cast<std::uint64_t>(capacity)) + " at most)");
   }
   const double spacing = o.lattice_spacing * d, jitter = o.lattice_jitter * d;
@@ -411,12 +416,13 @@ std::vector<Measurement> run_bed(const ReferenceCase& rc, const Options& o) {
   const SettledBed bed = build_settled_bed(rc, o, setup_threads);
   const Simulation& settled = *bed.system.sim;
   const auto& st0 = settled.neighbor_statistics();
-  std::cout << "bed built in " << format_g(bed.setup_wall_s, 3) << " s wall-clock: "
-            << format_g(bed.settle_time_s, 3) << " s simulated, " << (bed.settled ? "settled" : "NOT settled")
-            << " (mean kinetic energy " << format_g(bed.mean_ke_J, 3) << " J per bean), top of bed z = "
-            << format_g(bed.bed_top_z_m, 3) << " m, " << st0.contacts << " bean-bean contacts, "
-            << st0.wall_contacts << " wall contacts ("
-            << format_g(2.0 * static_cast<double>(st0.contacts) / static_cast<double>(settled.num_bodies()), 3)
+  std::cout << "bed built in " << format_g(bed.setup_wall_s, 3)
+            << " s wall-clock: " << format_g(bed.settle_time_s, 3) << " s simulated, "
+            << (bed.settled ? "settled" : "NOT settled") << " (mean kinetic energy "
+            << format_g(bed.mean_ke_J, 3) << " J per bean), top of bed z = " << format_g(bed.bed_top_z_m, 3)
+            << " m, " << st0.contacts << " bean-bean contacts, " << st0.wall_contacts << " wall contacts ("
+            << format_g(2.0 * static_cast<double>(st0.contacts) / static_cast<double>(settled.num_bodies()),
+                        3)
             << " bean contacts per bean)";
   if (bed.escaped > 0) std::cout << ", WARNING: " << bed.escaped << " beans outside the silo";
   std::cout << std::endl;
@@ -452,7 +458,8 @@ std::vector<Measurement> run_bed(const ReferenceCase& rc, const Options& o) {
     m.steps = o.steps;
     m.particle_steps = static_cast<double>(sim.num_bodies()) * static_cast<double>(o.steps);
     m.wall_s = wall;
-    m.extra = "contacts=" + std::to_string(st.contacts) + " wall_contacts=" + std::to_string(st.wall_contacts) +
+    m.extra = "contacts=" + std::to_string(st.contacts) +
+              " wall_contacts=" + std::to_string(st.wall_contacts) +
               " rebuilds=" + std::to_string(st.rebuilds - rebuilds0) + " same_state_as_first=" + same +
               " setup_wall_s=" + format_g(bed.setup_wall_s, 4) + " settled=" + (bed.settled ? "yes" : "no");
     m.note = std::to_string(st.contacts) + " contacts, " + std::to_string(st.rebuilds - rebuilds0) +
@@ -526,8 +533,8 @@ std::vector<Measurement> run_silo(const ReferenceCase& rc, const Options& o) {
       const double ps = particle_steps - ph.particle_steps0;
       const std::uint64_t n = s.steps_done() - ph.steps0;
       phase_lines.push_back("    " + ph.name + ": " + std::to_string(n) + " steps, " + format_g(ps, 4) +
-                            " particle-steps, " + format_g(w, 4) + " s, " + format_g(w > 0 ? ps / w : 0.0, 4) +
-                            " particle-steps/s");
+                            " particle-steps, " + format_g(w, 4) + " s, " +
+                            format_g(w > 0 ? ps / w : 0.0, 4) + " particle-steps/s");
     };
     dem::SiloDischarge::Observers obs;
     obs.snapshot = [&](const Simulation& s, dem::DischargePhase) { count(s); };
@@ -563,14 +570,16 @@ std::vector<Measurement> run_silo(const ReferenceCase& rc, const Options& o) {
     }
     m.extra = "simulated_s=" + format_g(sim.time_s(), 6) + " charge_kg=" + format_g(r.charge_kg, 6) +
               " settled=" + (r.settled ? "yes" : "no") + " outcome=" + outcome +
-              " discharged_kg=" + format_g(r.discharged_kg, 6) + " discharge_time_s=" +
-              format_g(r.discharge_time_s, 6) + " flow_rate_kg_s=" + flow + " same_result_as_first=" + same;
+              " discharged_kg=" + format_g(r.discharged_kg, 6) +
+              " discharge_time_s=" + format_g(r.discharge_time_s, 6) + " flow_rate_kg_s=" + flow +
+              " same_result_as_first=" + same;
     m.note = format_g(r.charge_kg, 3) + " kg, " + outcome + ", flow " + format_g(r.flow_rate_kg_s, 3) +
              " kg/s over " + format_g(r.discharge_time_s, 3) + " s, same result as first: " + same;
     std::cout << "  threads=" << threads << ": " << steps << " steps (" << format_g(sim.time_s(), 4)
               << " s simulated: fill to " << format_g(r.fill_end_s, 3) << " s, settled at "
-              << format_g(r.settle_end_s, 3) << " s" << (r.settled ? "" : " (time limit)") << ", gate opened at "
-              << format_g(r.open_time_s, 3) << " s), " << format_g(wall, 4) << " s wall-clock\n";
+              << format_g(r.settle_end_s, 3) << " s" << (r.settled ? "" : " (time limit)")
+              << ", gate opened at " << format_g(r.open_time_s, 3) << " s), " << format_g(wall, 4)
+              << " s wall-clock\n";
     for (const auto& line : phase_lines) std::cout << line << "\n";
     print_machine_line(m);
     out.push_back(m);
@@ -579,10 +588,11 @@ std::vector<Measurement> run_silo(const ReferenceCase& rc, const Options& o) {
 }
 
 void print_table(const std::vector<Measurement>& all) {
-  std::cout << "\n== DEM throughput (particle-steps per second = bodies x steps / wall-clock s; higher is faster) ==\n";
+  std::cout << "\n== DEM throughput (particle-steps per second = bodies x steps / wall-clock s; higher is "
+               "faster) ==\n";
   char line[512];
-  std::snprintf(line, sizeof line, "%-12s %7s %9s %8s %13s %9s %14s %8s  %s", "workload", "threads", "particles",
-                "steps", "particle-steps", "wall_s", "p-steps/s", "speed-up", "notes");
+  std::snprintf(line, sizeof line, "%-12s %7s %9s %8s %13s %9s %14s %8s  %s", "workload", "threads",
+                "particles", "steps", "particle-steps", "wall_s", "p-steps/s", "speed-up", "notes");
   std::cout << line << "\n";
   for (const auto& m : all) {
     double base = 0.0;
@@ -592,9 +602,10 @@ void print_table(const std::vector<Measurement>& all) {
         break;
       }
     }
-    std::snprintf(line, sizeof line, "%-12s %7d %9llu %8llu %13.4g %9.3f %14.4g %8.2f  %s", m.workload.c_str(),
-                  m.threads, static_cast<unsigned long long>(m.particles), static_cast<unsigned long long>(m.steps),
-                  m.particle_steps, m.wall_s, m.rate(), base > 0.0 ? m.rate() / base : 0.0, m.note.c_str());
+    std::snprintf(line, sizeof line, "%-12s %7d %9llu %8llu %13.4g %9.3f %14.4g %8.2f  %s",
+                  m.workload.c_str(), m.threads, static_cast<unsigned long long>(m.particles),
+                  static_cast<unsigned long long>(m.steps), m.particle_steps, m.wall_s, m.rate(),
+                  base > 0.0 ? m.rate() / base : 0.0, m.note.c_str());
     std::cout << line << "\n";
   }
   std::cout << "speed-up: against the first thread count of the same workload. "
@@ -609,10 +620,11 @@ int main(int argc, char** argv) {
   std::cout << "dem_throughput: silo DEM throughput benchmark\n";
   std::cout << "case: 12 % soybeans as single spheres d = " << rc.bean_diameter_m * 1e3 << " mm, density "
             << rc.bean_density_kg_m3 << " kg/m3, E reduced to " << format_g(rc.bean_youngs_reduced_Pa, 3)
-            << " Pa, nu " << rc.bean_poisson << "; Hertz-Mindlin, rolling type A; dt = "
-            << format_g(rc.time_step_s, 3) << " s; reference silo, 40 mm orifice, " << rc.circumferential_segments
-            << "-segment wall mesh\n";
-  std::cout << "build: " <<
+            << " Pa, nu " << rc.bean_poisson
+            << "; Hertz-Mindlin, rolling type A; dt = " << format_g(rc.time_step_s, 3)
+            << " s; reference silo, 40 mm orifice, " << rc.circumferential_segments << "-segment wall mesh\n";
+  std::cout << "build: "
+            <<
 #ifdef NDEBUG
       "optimised (NDEBUG)"
 #else
@@ -623,7 +635,10 @@ int main(int argc, char** argv) {
   std::cout << "options: beans=" << o.beans << " silo_beans=" << o.silo_beans << " steps=" << o.steps
             << " threads=";
   for (std::size_t i = 0; i < o.threads.size(); ++i) std::cout << (i ? "," : "") << o.threads[i];
-  std::cout << " workload=" << (o.run_bed && o.run_silo ? "all" : o.run_bed ? "bed" : "silo")
+  std::cout << " workload="
+            << (o.run_bed && o.run_silo ? "all"
+                : o.run_bed             ? "bed"
+                                        : "silo")
             << (o.quick ? " (quick)" : "") << std::endl;
   std::cout << "load average at start (1, 5, 15 min): " << load_average() << "\n";
   {

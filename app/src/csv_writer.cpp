@@ -49,8 +49,7 @@ CsvWriter::CsvWriter(fs::path file, std::vector<std::string> columns,
   for (const std::string& name : columns) {
     check_column_name(name);
     if (!seen.insert(name).second)
-      throw std::invalid_argument("CSV column name '" + name + "' appears twice in " +
-                                  file.string());
+      throw std::invalid_argument("CSV column name '" + name + "' appears twice in " + file.string());
   }
 
   State& s = *state_;
@@ -105,21 +104,16 @@ CsvWriter& CsvWriter::operator=(CsvWriter&& other) noexcept {
   return *this;
 }
 
-void CsvWriter::add_row(std::initializer_list<double> values) {
-  write_row(values.begin(), values.size());
-}
+void CsvWriter::add_row(std::initializer_list<double> values) { write_row(values.begin(), values.size()); }
 
-void CsvWriter::add_row(const std::vector<double>& values) {
-  write_row(values.data(), values.size());
-}
+void CsvWriter::add_row(const std::vector<double>& values) { write_row(values.data(), values.size()); }
 
 void CsvWriter::write_row(const double* values, std::size_t count) {
   if (!is_open()) throw std::logic_error("CSV file is closed; cannot add a row");
   State& s = *state_;
   if (count != s.columns.size())
-    throw std::invalid_argument("CSV row for " + s.file.string() + " has " +
-                                std::to_string(count) + " values; the header has " +
-                                std::to_string(s.columns.size()) + " columns");
+    throw std::invalid_argument("CSV row for " + s.file.string() + " has " + std::to_string(count) +
+                                " values; the header has " + std::to_string(s.columns.size()) + " columns");
   // std::to_chars writes the shortest text that parses back to the same double (and "nan",
   // "inf", "-inf", which pandas and numpy read), whatever the global locale.
   s.line.clear();
@@ -150,8 +144,8 @@ void CsvWriter::close() {
   std::error_code ec;
   fs::rename(s.partial_file, s.file, ec);  // replaces an older FILE in one step
   if (ec)
-    throw std::runtime_error("cannot rename " + s.partial_file.string() + " to " +
-                             s.file.string() + ": " + ec.message());
+    throw std::runtime_error("cannot rename " + s.partial_file.string() + " to " + s.file.string() + ": " +
+                             ec.message());
 }
 
 const fs::path& CsvWriter::file() const { return state_->file; }

@@ -22,9 +22,10 @@ geometry::SiloGeometry silo_geometry(const CaseParameters& params) {
   geometry::SiloGeometry geo;
   geo.barrel_inner_diameter_m = g.barrel_inner_diameter_m;
   geo.barrel_height_m = g.barrel_height_m;
-  geo.hopper_angle_to_horizontal_deg = g.hopper_angle_convention == "half-angle from vertical"
-                                           ? geometry::angle_to_horizontal_from_half_angle_deg(g.hopper_angle_deg)
-                                           : g.hopper_angle_deg;
+  geo.hopper_angle_to_horizontal_deg =
+      g.hopper_angle_convention == "half-angle from vertical"
+          ? geometry::angle_to_horizontal_from_half_angle_deg(g.hopper_angle_deg)
+          : g.hopper_angle_deg;
   geo.orifice_diameter_m = g.orifice_diameter_m;
   geo.barrel_wall_thickness_m = g.barrel_wall_thickness_m;
   geo.hopper_wall_thickness_m = g.hopper_wall_thickness_m;
@@ -79,7 +80,8 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
   bean_name << "soybean " << bean.moisture_content_pct << " %";
   const int m_bean = sim.add_material({bean_name.str(), bean.density_kg_m3, youngs, bean.poisson_ratio});
   const auto& wm = params.wall_material;
-  const int m_wall = sim.add_material({"acrylic wall", wm.density_kg_m3, wm.youngs_modulus_Pa, wm.poisson_ratio});
+  const int m_wall =
+      sim.add_material({"acrylic wall", wm.density_kg_m3, wm.youngs_modulus_Pa, wm.poisson_ratio});
   sim.set_interaction(m_bean, m_bean,
                       {params.particle_particle.restitution, params.particle_particle.friction,
                        params.particle_particle.rolling_friction});
@@ -88,11 +90,12 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
                        params.particle_wall.rolling_friction});
 
   model.bean_shape = sim.add_shape(
-      bean.shape == "clump"
-          ? dem::make_three_sphere_bean(bean.length_m, bean.width_m, bean.thickness_m, bean.density_kg_m3, m_bean)
-          : dem::make_sphere_shape(bean.diameter_m, bean.density_kg_m3, m_bean, "soybean"));
+      bean.shape == "clump" ? dem::make_three_sphere_bean(bean.length_m, bean.width_m, bean.thickness_m,
+                                                          bean.density_kg_m3, m_bean)
+                            : dem::make_sphere_shape(bean.diameter_m, bean.density_kg_m3, m_bean, "soybean"));
   model.silo_wall = sim.add_wall(dem::TriangleMeshWall("silo wall", wall_surface, m_wall));
-  model.gate_wall = sim.add_wall(dem::TriangleMeshWall("gate", geometry::generate_gate_mesh(geo, 0.0), m_wall));
+  model.gate_wall =
+      sim.add_wall(dem::TriangleMeshWall("gate", geometry::generate_gate_mesh(geo, 0.0), m_wall));
 
   // The procedure.
   const auto& proc = params.procedure;
@@ -182,7 +185,9 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     vtk->write(snapshot_of(s));
     last_snapshot_time = s.time_s();
   };
-  observers.load_cell = [&](const dem::LoadCellSample& sample) { load_cell.add_row({sample.time_s, sample.mass_kg}); };
+  observers.load_cell = [&](const dem::LoadCellSample& sample) {
+    load_cell.add_row({sample.time_s, sample.mass_kg});
+  };
   observers.progress = [](const std::string& line) { std::cerr << "silo: " << line << "\n"; };
   observers.phase_change = [&](const dem::Simulation& s, dem::DischargePhase phase) {
     std::cerr << "silo: t = " << s.time_s() << " s: " << dem::to_string(phase) << "\n";
@@ -226,11 +231,15 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   manifest.finish(out / "manifest.json");
 
   std::cout << "silo dem: " << result.bodies_inserted << " beans (" << result.charge_kg << " kg), "
-            << (result.jammed ? "JAMMED" : result.emptied ? "emptied" : "stopped at the time limit") << " after "
-            << result.discharge_time_s << " s of discharge, flow rate " << result.flow_rate_kg_s << " kg/s\n";
+            << (result.jammed    ? "JAMMED"
+                : result.emptied ? "emptied"
+                                 : "stopped at the time limit")
+            << " after " << result.discharge_time_s << " s of discharge, flow rate " << result.flow_rate_kg_s
+            << " kg/s\n";
   std::cout << "silo dem: outputs in " << std::filesystem::absolute(out).string() << "\n";
   std::cout << "  manifest.json, summary.json, load_cell.csv";
-  if (vtk) std::cout << ", particles/particles.pvd (" << vtk->snapshots_written() << " snapshots, open in ParaView)";
+  if (vtk)
+    std::cout << ", particles/particles.pvd (" << vtk->snapshots_written() << " snapshots, open in ParaView)";
   std::cout << "\n";
   return 0;
 }

@@ -14,18 +14,20 @@
 int main(int argc, char** argv) {
   CLI::App app{"silo: coupled DEM-FEM silo wall stress analysis"};
   app.require_subcommand(0, 1);
-  app.set_version_flag("--version", std::string("silo ") + silo::app::version() + " (commit " +
-                                        silo::app::git_commit() + ")");
+  app.set_version_flag(
+      "--version", std::string("silo ") + silo::app::version() + " (commit " + silo::app::git_commit() + ")");
 
   auto* params_cmd = app.add_subcommand("params", "Print the documented template of a case deck (.prm)");
 
-  auto* dem_cmd = app.add_subcommand("dem", "Run the DEM silo procedure: fill, settle, rest, open, discharge");
+  auto* dem_cmd =
+      app.add_subcommand("dem", "Run the DEM silo procedure: fill, settle, rest, open, discharge");
   std::string case_file;
   std::string out_dir;
   bool force = false;
   dem_cmd->add_option("case", case_file, "Case deck (.prm); the embedded reference case if omitted")
       ->check(CLI::ExistingFile);
-  dem_cmd->add_option("--out,-o", out_dir, "Output folder (created; must be empty unless --force)")->required();
+  dem_cmd->add_option("--out,-o", out_dir, "Output folder (created; must be empty unless --force)")
+      ->required();
   dem_cmd->add_flag("--force", force, "Write into a non-empty output folder");
 
   CLI11_PARSE(app, argc, argv);

@@ -29,9 +29,7 @@ RunManifest::RunManifest(std::string command)
   data_["start_time"] = iso8601_utc(std::chrono::system_clock::now());
 }
 
-void RunManifest::set(const std::string& key, nlohmann::json value) {
-  data_[key] = std::move(value);
-}
+void RunManifest::set(const std::string& key, nlohmann::json value) { data_[key] = std::move(value); }
 
 void RunManifest::finish(const fs::path& file) {
   // The steady clock: a change of the system clock during the run does not change the duration.
@@ -41,8 +39,7 @@ void RunManifest::finish(const fs::path& file) {
 
   // A file name or command line that is not UTF-8 gets U+FFFD instead of failing the dump at
   // the end of a long run.
-  const std::string text =
-      data_.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';
+  const std::string text = data_.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + '\n';
 
   fs::path partial = file;
   partial += ".partial";
@@ -55,8 +52,8 @@ void RunManifest::finish(const fs::path& file) {
   std::error_code ec;
   fs::rename(partial, file, ec);
   if (ec)
-    throw std::runtime_error("cannot rename " + partial.string() + " to " + file.string() +
-                             ": " + ec.message());
+    throw std::runtime_error("cannot rename " + partial.string() + " to " + file.string() + ": " +
+                             ec.message());
 }
 
 }  // namespace silo::app

@@ -19,8 +19,7 @@ void prepare_output_directory(const fs::path& dir, bool force) {
                                  " exists and is not a folder; choose another --out");
     // A directory_iterator that starts at its end means the folder is empty.
     const bool empty = fs::directory_iterator(dir, ec) == fs::directory_iterator();
-    if (ec)
-      throw OutputDirectoryError("cannot read output folder " + name + ": " + ec.message());
+    if (ec) throw OutputDirectoryError("cannot read output folder " + name + ": " + ec.message());
     if (!empty && !force)
       throw OutputDirectoryError("output folder " + name +
                                  " is not empty; choose another --out or pass --force to overwrite");
@@ -29,8 +28,7 @@ void prepare_output_directory(const fs::path& dir, bool force) {
 
   // Fails, for instance, when a parent is a file or is not writable.
   fs::create_directories(dir, ec);
-  if (ec)
-    throw OutputDirectoryError("cannot create output folder " + name + ": " + ec.message());
+  if (ec) throw OutputDirectoryError("cannot create output folder " + name + ": " + ec.message());
 }
 
 }  // namespace silo::app

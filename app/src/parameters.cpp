@@ -44,8 +44,7 @@ std::string compose_what(const std::string& file, unsigned int line, const std::
 
 }  // namespace
 
-InputError::InputError(std::string file, unsigned int line, std::string entry,
-                       const std::string& message)
+InputError::InputError(std::string file, unsigned int line, std::string entry, const std::string& message)
     : std::runtime_error(compose_what(file, line, entry, message)),
       file_(std::move(file)),
       line_(line),
@@ -166,28 +165,24 @@ public:
   }
 
   /// A real number in [lo, hi], in `unit`.
-  void real(const std::string& name, double default_value, double lo, double hi,
-            const std::string& unit, const std::string& documentation) {
+  void real(const std::string& name, double default_value, double lo, double hi, const std::string& unit,
+            const std::string& documentation) {
     add(name, format_double(default_value), Patterns::Double(lo, hi),
-        "a Double in [" + format_double(lo) + ", " + format_double(hi) + "]", unit,
-        documentation);
+        "a Double in [" + format_double(lo) + ", " + format_double(hi) + "]", unit, documentation);
   }
   /// An integer in [lo, hi].
-  void integer(const std::string& name, unsigned int default_value, int lo, int hi,
-               const std::string& unit, const std::string& documentation) {
+  void integer(const std::string& name, unsigned int default_value, int lo, int hi, const std::string& unit,
+               const std::string& documentation) {
     add(name, std::to_string(default_value), Patterns::Integer(lo, hi),
-        "an Integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", unit,
-        documentation);
+        "an Integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]", unit, documentation);
   }
   /// One of the '|'-separated `options`.
-  void selection(const std::string& name, const std::string& default_value,
-                 const std::string& options, const std::string& documentation) {
-    add(name, default_value, Patterns::Selection(options), "one of " + options, "",
-        documentation);
+  void selection(const std::string& name, const std::string& default_value, const std::string& options,
+                 const std::string& documentation) {
+    add(name, default_value, Patterns::Selection(options), "one of " + options, "", documentation);
   }
   /// A file path, or a keyword in its place; checked after parsing.
-  void path(const std::string& name, const std::string& default_value,
-            const std::string& documentation) {
+  void path(const std::string& name, const std::string& default_value, const std::string& documentation) {
     add(name, default_value, Patterns::Anything(), "a file path", "", documentation);
   }
 
@@ -210,9 +205,8 @@ public:
   const std::string& unit_of(const std::string& key) const { return entries_.at(key).unit; }
 
 private:
-  void add(const std::string& name, const std::string& default_value,
-           const Patterns::PatternBase& pattern, std::string expected, const std::string& unit,
-           const std::string& documentation) {
+  void add(const std::string& name, const std::string& default_value, const Patterns::PatternBase& pattern,
+           std::string expected, const std::string& unit, const std::string& documentation) {
     // deal.II's PRM output does not show the pattern: state it in the documentation.
     const bool free_text = dynamic_cast<const Patterns::Anything*>(&pattern) != nullptr;
     prm_.declare_entry(name, default_value, pattern,
@@ -235,10 +229,10 @@ private:
 // tutorials; the parse side reads through subsection paths, so it works on a const handler).
 // ---------------------------------------------------------------------------------------------
 
-constexpr double kMaxLength_m = 10.0;       // a lab or pilot silo; DEM of larger is out of reach
-constexpr double kMaxModulus_Pa = 1e12;     // above diamond
-constexpr double kMaxDensity_kg_m3 = 20000; // tungsten: 19300
-constexpr double kMaxTime_s = 86400.0;      // one day of simulated (or wall-clock) time
+constexpr double kMaxLength_m = 10.0;        // a lab or pilot silo; DEM of larger is out of reach
+constexpr double kMaxModulus_Pa = 1e12;      // above diamond
+constexpr double kMaxDensity_kg_m3 = 20000;  // tungsten: 19300
+constexpr double kMaxTime_s = 86400.0;       // one day of simulated (or wall-clock) time
 constexpr int kMaxCount = 100000000;
 
 void declare_parameters(Schema& s, const RunParameters& d) {
@@ -272,8 +266,7 @@ void declare_parameters(Schema& s, const GeometryParameters& d) {
   s.real("Hopper angle", d.hopper_angle_deg, 0.0, 90.0, "deg",
          "Inclination of the conical hopper wall, in deg, strictly between 0 and 90, measured as "
          "'Hopper angle convention' says (study: 55 deg, read as to the horizontal).");
-  s.selection("Hopper angle convention", d.hopper_angle_convention,
-              "to horizontal|half-angle from vertical",
+  s.selection("Hopper angle convention", d.hopper_angle_convention, "to horizontal|half-angle from vertical",
               "How 'Hopper angle' is measured: the wall against the horizontal, or the cone "
               "half-angle from the vertical axis (= 90 deg minus the former).");
   s.real("Orifice diameter", d.orifice_diameter_m, 0.0, kMaxLength_m, "m",
@@ -308,8 +301,7 @@ void parse_parameters(const ParameterHandler& prm, GeometryParameters& p) {
   p.hopper_wall_thickness_m = prm.get_double(path, "Hopper wall thickness");
   p.wall_mesh = prm.get(path, "Wall mesh");
   p.wall_mesh_length_unit_m = prm.get_double(path, "Wall mesh length unit");
-  p.circumferential_segments =
-      static_cast<unsigned int>(prm.get_integer(path, "Circumferential segments"));
+  p.circumferential_segments = static_cast<unsigned int>(prm.get_integer(path, "Circumferential segments"));
 }
 
 void declare_parameters(Schema& s, const BeanParameters& d) {
@@ -396,8 +388,7 @@ void declare_parameters(Schema& s, const std::string& subsection, const Interact
   s.leave();
 }
 
-void parse_parameters(const ParameterHandler& prm, const std::string& subsection,
-                      InteractionParameters& p) {
+void parse_parameters(const ParameterHandler& prm, const std::string& subsection, InteractionParameters& p) {
   const std::vector<std::string> path{subsection};
   p.restitution = prm.get_double(path, "Restitution");
   p.friction = prm.get_double(path, "Friction");
@@ -587,16 +578,13 @@ public:
       statement(joined, first, line);
       joined.clear();
     }
-    if (continued)
-      fail(first, "", "the last line ends in '\\', which joins it to a line that is not there");
-    if (!open_.empty())
-      fail(open_line_, open_, "subsection '" + open_ + "' is never closed by 'end'");
+    if (continued) fail(first, "", "the last line ends in '\\', which joins it to a line that is not there");
+    if (!open_.empty()) fail(open_line_, open_, "subsection '" + open_ + "' is never closed by 'end'");
     return std::move(result_);
   }
 
 private:
-  [[noreturn]] void fail(unsigned int line, const std::string& entry,
-                         const std::string& message) const {
+  [[noreturn]] void fail(unsigned int line, const std::string& entry, const std::string& message) const {
     throw InputError(name_, line, entry, message);
   }
 
@@ -612,8 +600,7 @@ private:
       if (!open_.empty())
         fail(first, open_ + "/" + subsection,
              "unknown subsection '" + open_ + "/" + subsection +
-                 "': the subsections of a silo deck do not nest (missing 'end' after '" + open_ +
-                 "'?)");
+                 "': the subsections of a silo deck do not nest (missing 'end' after '" + open_ + "'?)");
       if (!schema_.has_subsection(subsection)) {
         const std::string guess = closest(subsection, schema_.subsections());
         fail(first, subsection,
@@ -625,8 +612,7 @@ private:
       open_line_ = first;
       result_.statements.push_back({first, last, subsection});
     } else if (starts_with(line, "end") || starts_with(line, "END")) {
-      if (!trim(line.substr(3)).empty())
-        fail(first, open_, "unexpected text after 'end': '" + line + "'");
+      if (!trim(line.substr(3)).empty()) fail(first, open_, "unexpected text after 'end': '" + line + "'");
       if (open_.empty()) fail(first, "", "'end' without an open subsection");
       result_.statements.push_back({first, last, open_});
       open_.clear();
@@ -659,8 +645,7 @@ private:
       const auto previous = result_.set_lines.find(key);
       if (previous != result_.set_lines.end())
         fail(first, key,
-             "set twice (first on line " + std::to_string(previous->second) +
-                 "); keep one of them");
+             "set twice (first on line " + std::to_string(previous->second) + "); keep one of them");
       result_.set_lines.emplace(key, first);
       result_.statements.push_back({first, last, key});
     } else if (starts_with(line, "include ") || starts_with(line, "INCLUDE ")) {
@@ -682,8 +667,7 @@ private:
 
 /// An error deal.II's own parser raised (which the scan should have caught first), with the line
 /// mapped back to the statement and its entry.
-InputError translate(const dealii::ExceptionBase& e, const std::string& name,
-                     const DeckScan& scan) {
+InputError translate(const dealii::ExceptionBase& e, const std::string& name, const DeckScan& scan) {
   std::ostringstream info;
   e.print_info(info);
   // deal.II indents and wraps its message: make it one line.
@@ -730,8 +714,7 @@ InputError translate(const dealii::ExceptionBase& e, const std::string& name,
 
 class Checker {
 public:
-  Checker(const ParameterHandler& prm, const Schema& schema, const DeckScan& scan,
-          const std::string& name)
+  Checker(const ParameterHandler& prm, const Schema& schema, const DeckScan& scan, const std::string& name)
       : prm_(prm), schema_(schema), scan_(scan), name_(name) {}
 
   /// The value as written (or the default), quoted: "'0.04'" or "'0.04' (default)".
@@ -752,8 +735,7 @@ public:
   /// A violation between two entries: blames `primary`, unless only `secondary` was written in
   /// the deck, in which case the written line is the one to point at.
   [[noreturn]] void fail_pair(const std::string& primary, const std::string& primary_message,
-                              const std::string& secondary,
-                              const std::string& secondary_message) const {
+                              const std::string& secondary, const std::string& secondary_message) const {
     if (!scan_.is_set(primary) && scan_.is_set(secondary)) fail(secondary, secondary_message);
     fail(primary, primary_message);
   }
@@ -770,9 +752,7 @@ public:
   }
 
 private:
-  static std::vector<std::string> split(const std::string& key) {
-    return {key.substr(0, key.find('/'))};
-  }
+  static std::vector<std::string> split(const std::string& key) { return {key.substr(0, key.find('/'))}; }
   static std::string leaf(const std::string& key) { return key.substr(key.find('/') + 1); }
   std::string raw(const std::string& key) const { return prm_.get(split(key), leaf(key)); }
 
@@ -786,8 +766,7 @@ void check_interaction(const Checker& c, const std::string& subsection) {
   const std::string key = subsection + "/Restitution";
   const double e = c.real(key);
   if (!(e > 0.0 && e <= 1.0))
-    c.fail(key, "value " + c.shown(key) +
-                    " must be in (0, 1]: 0 would make the contact damping infinite");
+    c.fail(key, "value " + c.shown(key) + " must be in (0, 1]: 0 would make the contact damping infinite");
 }
 
 void check_poisson(const Checker& c, const std::string& key) {
@@ -802,23 +781,18 @@ enum class Bound { strict, or_equal };
 
 /// `smaller` must be below `factor` times `larger` (factor 0.5: below a radius given as diameter).
 /// The `what_*` phrases lead into the other entry's "'Key' = 'value' (line N)".
-void check_below(const Checker& c, const std::string& smaller, const std::string& larger,
-                 double factor, Bound bound, const std::string& what_smaller,
-                 const std::string& what_larger) {
+void check_below(const Checker& c, const std::string& smaller, const std::string& larger, double factor,
+                 Bound bound, const std::string& what_smaller, const std::string& what_larger) {
   const double a = c.real(smaller);
   const double b = factor * c.real(larger);
   if (bound == Bound::strict ? a < b : a <= b) return;
   const std::string relation = bound == Bound::strict ? "smaller than " : "at most ";
   const std::string inverse = bound == Bound::strict ? "larger than " : "at least ";
-  c.fail_pair(smaller,
-              "value " + c.shown(smaller) + " must be " + relation + what_larger + c.other(larger),
-              larger,
-              "value " + c.shown(larger) + " must be " + inverse + what_smaller +
-                  c.other(smaller));
+  c.fail_pair(smaller, "value " + c.shown(smaller) + " must be " + relation + what_larger + c.other(larger),
+              larger, "value " + c.shown(larger) + " must be " + inverse + what_smaller + c.other(smaller));
 }
 
-std::filesystem::path resolve_wall_mesh(const std::string& value,
-                                        const std::filesystem::path& base_dir) {
+std::filesystem::path resolve_wall_mesh(const std::string& value, const std::filesystem::path& base_dir) {
   std::filesystem::path p(value);
   if (p.is_relative() && !base_dir.empty()) p = base_dir / p;
   return p.lexically_normal();
@@ -832,19 +806,19 @@ void check_case(const Checker& c, const CaseParameters& p, const std::filesystem
   c.positive("Geometry/Barrel inner diameter");
   c.positive("Geometry/Barrel height");
   c.positive("Geometry/Orifice diameter");
-  check_below(c, "Geometry/Orifice diameter", "Geometry/Barrel inner diameter", 1.0,
-              Bound::strict, "the orifice diameter, ", "the barrel inner diameter, ");
+  check_below(c, "Geometry/Orifice diameter", "Geometry/Barrel inner diameter", 1.0, Bound::strict,
+              "the orifice diameter, ", "the barrel inner diameter, ");
   {
     const std::string key = "Geometry/Hopper angle";
     const double a = c.real(key);
     if (!(a > 0.0 && a < 90.0))
-      c.fail(key, "value " + c.shown(key) +
-                      " must be strictly between 0 and 90 deg (0 or 90 is no cone at all)");
+      c.fail(key,
+             "value " + c.shown(key) + " must be strictly between 0 and 90 deg (0 or 90 is no cone at all)");
   }
   for (const char* key : {"Geometry/Barrel wall thickness", "Geometry/Hopper wall thickness"}) {
     c.positive(key);
-    check_below(c, key, "Geometry/Barrel inner diameter", 0.5, Bound::strict,
-                "twice the wall thickness, ", "the barrel radius, half of ");
+    check_below(c, key, "Geometry/Barrel inner diameter", 0.5, Bound::strict, "twice the wall thickness, ",
+                "the barrel radius, half of ");
   }
   c.positive("Geometry/Wall mesh length unit");
   if (p.geometry.wall_mesh != "generated") {
@@ -861,21 +835,19 @@ void check_case(const Checker& c, const CaseParameters& p, const std::filesystem
   }
 
   // Bean
-  for (const char* key : {"Bean/Diameter", "Bean/Length", "Bean/Width", "Bean/Thickness",
-                          "Bean/Density", "Bean/Young's modulus"})
+  for (const char* key : {"Bean/Diameter", "Bean/Length", "Bean/Width", "Bean/Thickness", "Bean/Density",
+                          "Bean/Young's modulus"})
     c.positive(key);
   check_poisson(c, "Bean/Poisson's ratio");
   if (p.bean.shape == "clump") {
     // The clump is laid out along its length: the length is the largest dimension.
-    check_below(c, "Bean/Width", "Bean/Length", 1.0, Bound::or_equal, "the width, ",
-                "the length, ");
-    check_below(c, "Bean/Thickness", "Bean/Length", 1.0, Bound::or_equal, "the thickness, ",
-                "the length, ");
-    check_below(c, "Bean/Length", "Geometry/Orifice diameter", 1.0, Bound::strict,
-                "the bean length, ", "the orifice diameter, ");
+    check_below(c, "Bean/Width", "Bean/Length", 1.0, Bound::or_equal, "the width, ", "the length, ");
+    check_below(c, "Bean/Thickness", "Bean/Length", 1.0, Bound::or_equal, "the thickness, ", "the length, ");
+    check_below(c, "Bean/Length", "Geometry/Orifice diameter", 1.0, Bound::strict, "the bean length, ",
+                "the orifice diameter, ");
   } else {
-    check_below(c, "Bean/Diameter", "Geometry/Orifice diameter", 1.0, Bound::strict,
-                "the bean diameter, ", "the orifice diameter, ");
+    check_below(c, "Bean/Diameter", "Geometry/Orifice diameter", 1.0, Bound::strict, "the bean diameter, ",
+                "the orifice diameter, ");
   }
 
   // Wall material
@@ -896,20 +868,19 @@ void check_case(const Checker& c, const CaseParameters& p, const std::filesystem
                 "value " + c.shown(reduced) + " must not exceed the bean's measured modulus, " +
                     c.other(measured) + " (0 uses the measured one)",
                 measured,
-                "value " + c.shown(measured) + " is below the reduced modulus, " +
-                    c.other(reduced) + "; a reduced modulus must not exceed the measured one");
+                "value " + c.shown(measured) + " is below the reduced modulus, " + c.other(reduced) +
+                    "; a reduced modulus must not exceed the measured one");
   }
   c.positive("Integration/Gravity");
   c.positive("Integration/Verlet skin");
 
   // Procedure
   if (p.procedure.fill_count == 0 && !(p.procedure.fill_mass_kg > 0.0))
-    c.fail_pair("Procedure/Fill mass",
-                "value " + c.shown("Procedure/Fill mass") + " must be > 0 kg when " +
-                    c.other("Procedure/Fill count"),
-                "Procedure/Fill count",
-                "value " + c.shown("Procedure/Fill count") + " must be > 0 when " +
-                    c.other("Procedure/Fill mass"));
+    c.fail_pair(
+        "Procedure/Fill mass",
+        "value " + c.shown("Procedure/Fill mass") + " must be > 0 kg when " + c.other("Procedure/Fill count"),
+        "Procedure/Fill count",
+        "value " + c.shown("Procedure/Fill count") + " must be > 0 when " + c.other("Procedure/Fill mass"));
   c.positive("Procedure/Insertion rate");
   c.positive("Procedure/Settled kinetic energy");
   c.positive("Procedure/Maximum settle time");
@@ -964,8 +935,7 @@ CaseParameters parse_case_file(const std::string& path) {
   namespace fs = std::filesystem;
   std::error_code error;
   if (!fs::exists(path, error)) throw InputError(path, 0, "", "no such deck file");
-  if (fs::is_directory(path, error))
-    throw InputError(path, 0, "", "is a folder, not a deck file");
+  if (fs::is_directory(path, error)) throw InputError(path, 0, "", "is a folder, not a deck file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, 0, "", "cannot open the deck file for reading");
   std::ostringstream text;

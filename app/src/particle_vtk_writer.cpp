@@ -28,9 +28,8 @@ namespace {
 
 void check_length(const char* name, std::size_t length, std::size_t spheres) {
   if (length != spheres)
-    throw std::invalid_argument(std::string("particle snapshot: ") + name + " has " +
-                                std::to_string(length) + " entries, position_m has " +
-                                std::to_string(spheres));
+    throw std::invalid_argument(std::string("particle snapshot: ") + name + " has " + std::to_string(length) +
+                                " entries, position_m has " + std::to_string(spheres));
 }
 
 // The shortest text that reads back to the same double: the .pvd times are exactly the
@@ -45,8 +44,8 @@ void rename_into_place(const fs::path& partial, const fs::path& file) {
   std::error_code ec;
   fs::rename(partial, file, ec);
   if (ec)
-    throw std::runtime_error("cannot rename " + partial.string() + " to " + file.string() +
-                             ": " + ec.message());
+    throw std::runtime_error("cannot rename " + partial.string() + " to " + file.string() + ": " +
+                             ec.message());
 }
 
 vtkNew<vtkDoubleArray> double_array(const char* name, int components, std::size_t tuples) {
@@ -72,8 +71,8 @@ ParticleVtkWriter::ParticleVtkWriter(fs::path directory, std::string basename)
   // The name ends up in file names and, unescaped, in the XML of the .pvd.
   bool plain = !basename_.empty();
   for (const char c : basename_) {
-    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') ||
-                         (c >= '0' && c <= '9') || c == '_' || c == '-' || c == '.';
+    const bool allowed = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                         c == '_' || c == '-' || c == '.';
     plain = plain && allowed;
   }
   if (!plain)
@@ -81,9 +80,7 @@ ParticleVtkWriter::ParticleVtkWriter(fs::path directory, std::string basename)
                                 "': use letters, digits, '_', '-' and '.' only");
   std::error_code ec;
   fs::create_directories(directory_, ec);
-  if (ec)
-    throw std::runtime_error("cannot create folder " + directory_.string() + ": " +
-                             ec.message());
+  if (ec) throw std::runtime_error("cannot create folder " + directory_.string() + ": " + ec.message());
 }
 
 fs::path ParticleVtkWriter::collection_file() const { return directory_ / (basename_ + ".pvd"); }
@@ -94,13 +91,11 @@ void ParticleVtkWriter::write(const ParticleSnapshot& snapshot) {
   check_length("velocity_m_s", snapshot.velocity_m_s.size(), n);
   check_length("body_id", snapshot.body_id.size(), n);
   check_length("material", snapshot.material.size(), n);
-  if (!std::isfinite(snapshot.time_s))
-    throw std::invalid_argument("particle snapshot: time_s is not finite");
+  if (!std::isfinite(snapshot.time_s)) throw std::invalid_argument("particle snapshot: time_s is not finite");
   // ParaView orders the data sets of a collection by time; equal times would hide a snapshot.
   if (!entries_.empty() && !(snapshot.time_s > entries_.back().time_s))
     throw std::invalid_argument("particle snapshot at time_s = " + to_text(snapshot.time_s) +
-                                " is not later than the previous one at " +
-                                to_text(entries_.back().time_s));
+                                " is not later than the previous one at " + to_text(entries_.back().time_s));
 
   // One point per sphere centre and one vertex cell per point: ParaView shows (and the Glyph
   // filter places glyphs at) points only where cells reference them.
@@ -165,13 +160,13 @@ void ParticleVtkWriter::write(const ParticleSnapshot& snapshot) {
   writer->SetFileName(partial.string().c_str());
   writer->SetInputData(poly_data);
   writer->SetDataModeToAppended();
-  writer->EncodeAppendedDataOff();  // raw binary, not base64: smaller and faster
+  writer->EncodeAppendedDataOff();    // raw binary, not base64: smaller and faster
   writer->SetCompressorTypeToZLib();  // VTK bundles zlib, so it is always there
   writer->SetHeaderTypeToUInt64();    // block sizes beyond 4 GiB for very large snapshots
   // VTK reports the cause on stderr itself; its error codes live in a module we do not link.
   if (writer->Write() != 1 || writer->GetErrorCode() != 0)
-    throw std::runtime_error("cannot write particle snapshot " + partial.string() +
-                             " (VTK error code " + std::to_string(writer->GetErrorCode()) + ")");
+    throw std::runtime_error("cannot write particle snapshot " + partial.string() + " (VTK error code " +
+                             std::to_string(writer->GetErrorCode()) + ")");
   rename_into_place(partial, file);
 
   entries_.push_back({snapshot.time_s, name});
@@ -184,8 +179,9 @@ void ParticleVtkWriter::write(const ParticleSnapshot& snapshot) {
 }
 
 void ParticleVtkWriter::write_collection() const {
-  std::string xml = "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
-                    "byte_order=\"";
+  std::string xml =
+      "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\" "
+      "byte_order=\"";
   xml += byte_order();
   xml += "\">\n  <Collection>\n";
   for (const Entry& entry : entries_)

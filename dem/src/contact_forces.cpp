@@ -16,7 +16,7 @@ constexpr int max_touching_triangles = 24;
 /// A touching triangle feature found for one sphere, before de-duplication.
 struct TriangleTouch {
   std::uint32_t element;
-  std::uint32_t feature_key;  // triangle, edge id or vertex id within the mesh
+  std::uint32_t feature_key;                      // triangle, edge id or vertex id within the mesh
   std::array<std::uint32_t, 2> feature_vertices;  // the edge's or the vertex's vertex ids
   std::int32_t wall;
   std::uint8_t feature;
@@ -173,8 +173,8 @@ void Simulation::compute_forces_with() {
       if (!wall.enabled()) continue;
       const std::uint32_t tri_index = element_triangle_[e];
       const auto& tri = wall.triangle(tri_index);
-      const ClosestPoint cp =
-          closest_point_on_triangle(x, wall.vertices()[tri[0]], wall.vertices()[tri[1]], wall.vertices()[tri[2]]);
+      const ClosestPoint cp = closest_point_on_triangle(x, wall.vertices()[tri[0]], wall.vertices()[tri[1]],
+                                                        wall.vertices()[tri[2]]);
       const double dist_sq = (x - cp.point).squaredNorm();
       if (dist_sq >= r * r) continue;
       if (touching == max_touching_triangles) {
@@ -222,7 +222,8 @@ void Simulation::compute_forces_with() {
         if (j == i || touch[j].wall != c.wall) continue;
         const TriangleTouch& o = touch[j];
         if (o.feature == static_cast<std::uint8_t>(TriangleFeature::face)) {
-          if (triangle_has_vertex(o, c.feature_vertices[0]) && triangle_has_vertex(o, c.feature_vertices[1])) {
+          if (triangle_has_vertex(o, c.feature_vertices[0]) &&
+              triangle_has_vertex(o, c.feature_vertices[1])) {
             c.keep = false;
           }
         } else if (o.feature == c.feature && o.feature_key == c.feature_key && j < i) {
@@ -245,7 +246,8 @@ void Simulation::compute_forces_with() {
         // barrel) as a sphere crosses the crease between two facets.
         TriangleTouch& deep = touch[j].distance < touch[i].distance ? touch[j] : touch[i];
         TriangleTouch& shallow = &deep == &touch[i] ? touch[j] : touch[i];
-        const Vec3 n = ((r - deep.distance) * deep.normal + (r - shallow.distance) * shallow.normal).normalized();
+        const Vec3 n =
+            ((r - deep.distance) * deep.normal + (r - shallow.distance) * shallow.normal).normalized();
         deep.normal = n;
         deep.point = x - deep.distance * n;
         shallow.keep = false;
@@ -287,7 +289,8 @@ void Simulation::compute_forces_with() {
       k.relative_angular_velocity = angular_velocity_[body];
       k.effective_radius_m = r;
       k.effective_mass_kg = mass_[body];
-      if (has_clumps_ && body_num_spheres_[body] > 1) k.effective_mass_kg /= parallel_wall_contacts(s, body, n);
+      if (has_clumps_ && body_num_spheres_[body] > 1)
+        k.effective_mass_kg /= parallel_wall_contacts(s, body, n);
       k.rolling_inertia_kg_m2 = rolling_inertia_of(mass_[body], r);
       const PairCoefficients& coeff = pair_table_(sphere_material_[s], material);
       ContactHistory history = history_in;
@@ -311,8 +314,8 @@ void Simulation::compute_forces_with() {
       slot.history = history;
       slot.force_on_wall_N = -res.force;
       slot.contact_point_m = point;
-      slot.elastic_energy_J = 0.4 * (2.0 / 3.0) * 2.0 * coeff.effective_youngs_Pa *
-                              std::sqrt(r * overlap) * overlap * overlap;
+      slot.elastic_energy_J =
+          0.4 * (2.0 / 3.0) * 2.0 * coeff.effective_youngs_Pa * std::sqrt(r * overlap) * overlap * overlap;
     };
 
     ContactHistory touch_history[max_touching_triangles];
@@ -320,18 +323,21 @@ void Simulation::compute_forces_with() {
     for (int i = 0; i < touching; ++i) {
       if (!touch[i].keep) continue;
       const int before = static_cast<int>(std::count(old_used, old_used + slots, true));
-      touch_history[i] = take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, true);
+      touch_history[i] =
+          take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, true);
       matched[i] = static_cast<int>(std::count(old_used, old_used + slots, true)) > before;
     }
     for (int i = 0; i < touching; ++i) {
       if (!touch[i].keep || matched[i]) continue;
-      touch_history[i] = take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, false);
+      touch_history[i] =
+          take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, false);
     }
     for (int i = 0; i < touching; ++i) {
       if (!touch[i].keep) continue;
       const TriangleMeshWall& wall = walls_[touch[i].wall];
-      add_wall_contact(touch[i].element, touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal,
-                       touch[i].distance, touch[i].point, wall.velocity(), wall.material(), touch_history[i]);
+      add_wall_contact(touch[i].element, touch[i].wall, touch[i].feature, touch[i].feature_key,
+                       touch[i].normal, touch[i].distance, touch[i].point, wall.velocity(), wall.material(),
+                       touch_history[i]);
     }
 
     // Analytic planes (one-sided: they push towards their normal).
@@ -341,9 +347,11 @@ void Simulation::compute_forces_with() {
       const double distance = (x - plane.point_m).dot(plane.normal);
       if (distance >= r || distance <= -r) continue;
       const auto wall = static_cast<std::int32_t>(-1 - static_cast<std::int32_t>(ip));
-      const ContactHistory h = take_history(wall, plane_feature, static_cast<std::uint32_t>(ip), plane.normal, true);
-      add_wall_contact(plane_element(static_cast<int>(ip)), wall, plane_feature, static_cast<std::uint32_t>(ip),
-                       plane.normal, distance, x - distance * plane.normal, plane.velocity, plane.material, h);
+      const ContactHistory h =
+          take_history(wall, plane_feature, static_cast<std::uint32_t>(ip), plane.normal, true);
+      add_wall_contact(plane_element(static_cast<int>(ip)), wall, plane_feature,
+                       static_cast<std::uint32_t>(ip), plane.normal, distance, x - distance * plane.normal,
+                       plane.velocity, plane.material, h);
     }
     wall_slot_count_[s] = static_cast<std::uint8_t>(count);
     sphere_force_[s] = f;
@@ -373,7 +381,8 @@ void Simulation::compute_forces_with() {
 void Simulation::snapshot_body_wall_normals() {
   const std::size_t bodies = num_bodies();
   body_wall_start_.assign(bodies + 1, 0);
-  for (std::size_t s = 0; s < num_spheres(); ++s) body_wall_start_[sphere_body_[s] + 1] += wall_slot_count_[s];
+  for (std::size_t s = 0; s < num_spheres(); ++s)
+    body_wall_start_[sphere_body_[s] + 1] += wall_slot_count_[s];
   std::partial_sum(body_wall_start_.begin(), body_wall_start_.end(), body_wall_start_.begin());
   body_wall_sphere_.resize(body_wall_start_.back());
   body_wall_normal_.resize(body_wall_start_.back());
@@ -398,7 +407,8 @@ void Simulation::accumulate_wall_loads(bool accumulate_impulses) {
       wall_force_[slot.element] += slot.force_on_wall_N;
       if (accumulate_impulses) {
         wall_impulse_[slot.element].impulse_N_s += dt * slot.force_on_wall_N;
-        wall_impulse_[slot.element].moment_impulse_N_m_s += dt * slot.contact_point_m.cross(slot.force_on_wall_N);
+        wall_impulse_[slot.element].moment_impulse_N_m_s +=
+            dt * slot.contact_point_m.cross(slot.force_on_wall_N);
       }
     }
   }

@@ -7,8 +7,7 @@
 
 namespace silo::dem {
 
-RainInserter::RainInserter(RainInsertionSettings settings, int shape)
-    : settings_(settings), shape_(shape) {
+RainInserter::RainInserter(RainInsertionSettings settings, int shape) : settings_(settings), shape_(shape) {
   if (!(settings_.rate_per_s > 0.0)) throw std::invalid_argument("insertion rate must be positive");
   if (settings_.target_count == 0 && !(settings_.target_mass_kg > 0.0)) {
     throw std::invalid_argument("insertion needs a target count or a target mass");
@@ -34,7 +33,8 @@ std::size_t RainInserter::insert_due(Simulation& sim) {
   if (start_time_s_ < 0.0) start_time_s_ = sim.time_s();
   const std::uint64_t target = target_count(body_mass_kg_);
   const auto due = std::min<std::uint64_t>(
-      target, static_cast<std::uint64_t>(std::floor((sim.time_s() - start_time_s_) * settings_.rate_per_s)) + 1);
+      target,
+      static_cast<std::uint64_t>(std::floor((sim.time_s() - start_time_s_) * settings_.rate_per_s)) + 1);
 
   std::size_t added = 0;
   const InsertionRegion& region = settings_.region;

@@ -19,8 +19,8 @@ PairCoefficients make_pair_coefficients(const MaterialProperties& a, const Mater
   PairCoefficients c;
   c.effective_youngs_Pa = 1.0 / ((1.0 - a.poisson_ratio * a.poisson_ratio) / a.youngs_modulus_Pa +
                                  (1.0 - b.poisson_ratio * b.poisson_ratio) / b.youngs_modulus_Pa);
-  c.effective_shear_Pa = 1.0 / ((2.0 - a.poisson_ratio) / a.shear_modulus_Pa() +
-                                (2.0 - b.poisson_ratio) / b.shear_modulus_Pa());
+  c.effective_shear_Pa =
+      1.0 / ((2.0 - a.poisson_ratio) / a.shear_modulus_Pa() + (2.0 - b.poisson_ratio) / b.shear_modulus_Pa());
   c.beta = damping_beta(interaction.restitution);
   c.friction = interaction.friction;
   c.rolling_friction = interaction.rolling_friction;

@@ -155,7 +155,7 @@ void Simulation::build_pair_list() {
   }
   pair_start_.assign(n + 1, 0);
 
-#pragma omp parallel num_threads(threads) if (static_cast<std::int64_t>(n) > parallel_threshold)
+#pragma omp parallel num_threads(threads) if (static_cast <std::int64_t>(n) > parallel_threshold)
   {
     const int t = omp_get_thread_num();
     const auto [begin, end] = chunk(n, omp_get_num_threads(), t);
@@ -254,7 +254,8 @@ void Simulation::build_pair_groups() {
   pair_group_start_.clear();
   pair_group_members_ = order;
   for (std::size_t i = 0; i < total; ++i) {
-    if (i == 0 || key(order[i]) != key(order[i - 1])) pair_group_start_.push_back(static_cast<std::uint32_t>(i));
+    if (i == 0 || key(order[i]) != key(order[i - 1]))
+      pair_group_start_.push_back(static_cast<std::uint32_t>(i));
     pair_group_of_[order[i]] = static_cast<std::uint32_t>(pair_group_start_.size() - 1);
   }
   pair_group_start_.push_back(static_cast<std::uint32_t>(total));
@@ -310,7 +311,7 @@ void Simulation::build_wall_candidates() {
   }
   const int threads = omp_get_max_threads();
   std::vector<std::vector<std::uint32_t>> lists(threads);
-#pragma omp parallel num_threads(threads) if (static_cast<std::int64_t>(n) > parallel_threshold)
+#pragma omp parallel num_threads(threads) if (static_cast <std::int64_t>(n) > parallel_threshold)
   {
     const int t = omp_get_thread_num();
     const auto [begin, end] = chunk(n, omp_get_num_threads(), t);
@@ -324,8 +325,8 @@ void Simulation::build_wall_candidates() {
         const std::uint32_t e = cell_triangles_[q];
         const TriangleMeshWall& w = walls_[element_wall_[e]];
         const auto& tri = w.triangle(element_triangle_[e]);
-        const ClosestPoint cp = closest_point_on_triangle(x, w.vertices()[tri[0]], w.vertices()[tri[1]],
-                                                          w.vertices()[tri[2]]);
+        const ClosestPoint cp =
+            closest_point_on_triangle(x, w.vertices()[tri[0]], w.vertices()[tri[1]], w.vertices()[tri[2]]);
         if ((cp.point - x).squaredNorm() < reach * reach) {
           list.push_back(e);
           ++count;

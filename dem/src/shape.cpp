@@ -68,8 +68,8 @@ MassProperties union_mass_properties(const std::vector<ClumpSphere>& spheres, do
       const double y = lo.y() + (j + 0.5) * hy;
       chords.clear();
       for (const auto& s : spheres) {
-        const double rho2 = (x - s.centre_m.x()) * (x - s.centre_m.x()) +
-                            (y - s.centre_m.y()) * (y - s.centre_m.y());
+        const double rho2 =
+            (x - s.centre_m.x()) * (x - s.centre_m.x()) + (y - s.centre_m.y()) * (y - s.centre_m.y());
         const double r2 = s.radius_m * s.radius_m;
         if (rho2 < r2) {
           const double half = std::sqrt(r2 - rho2);
@@ -126,8 +126,7 @@ MassProperties union_mass_properties(const std::vector<ClumpSphere>& spheres, do
   return mp;
 }
 
-BodyShape make_sphere_shape(double diameter_m, double density_kg_m3, int material,
-                            const std::string& name) {
+BodyShape make_sphere_shape(double diameter_m, double density_kg_m3, int material, const std::string& name) {
   if (!(diameter_m > 0.0)) throw std::invalid_argument("sphere diameter must be positive");
   if (!(density_kg_m3 > 0.0)) throw std::invalid_argument("density must be positive");
   BodyShape shape;
@@ -142,8 +141,8 @@ BodyShape make_sphere_shape(double diameter_m, double density_kg_m3, int materia
   return shape;
 }
 
-BodyShape make_clump_shape(const std::vector<ClumpSphere>& spheres, double density_kg_m3,
-                           int material, const std::string& name) {
+BodyShape make_clump_shape(const std::vector<ClumpSphere>& spheres, double density_kg_m3, int material,
+                           const std::string& name) {
   if (!(density_kg_m3 > 0.0)) throw std::invalid_argument("density must be positive");
   const MassProperties mp = union_mass_properties(spheres, density_kg_m3);
   Eigen::SelfAdjointEigenSolver<Mat3> eigen(mp.inertia_kg_m2);
@@ -166,16 +165,16 @@ BodyShape make_clump_shape(const std::vector<ClumpSphere>& spheres, double densi
   return shape;
 }
 
-BodyShape make_three_sphere_bean(double length_m, double width_m, double thickness_m,
-                                 double density_kg_m3, int material) {
+BodyShape make_three_sphere_bean(double length_m, double width_m, double thickness_m, double density_kg_m3,
+                                 int material) {
   const double d = std::sqrt(width_m * thickness_m);
   if (!(length_m >= d)) {
     throw std::invalid_argument("three-sphere bean: length must be at least sqrt(width thickness)");
   }
   const double r = 0.5 * d;
   const double a = 0.5 * (length_m - d);
-  return make_clump_shape({{Vec3(-a, 0, 0), r}, {Vec3(0, 0, 0), r}, {Vec3(a, 0, 0), r}},
-                          density_kg_m3, material, "three-sphere bean");
+  return make_clump_shape({{Vec3(-a, 0, 0), r}, {Vec3(0, 0, 0), r}, {Vec3(a, 0, 0), r}}, density_kg_m3,
+                          material, "three-sphere bean");
 }
 
 }  // namespace silo::dem

@@ -18,11 +18,16 @@ double wall_clock_s() {
 
 const char* to_string(DischargePhase phase) {
   switch (phase) {
-    case DischargePhase::fill: return "fill";
-    case DischargePhase::settle: return "settle";
-    case DischargePhase::rest: return "rest";
-    case DischargePhase::discharge: return "discharge";
-    case DischargePhase::done: return "done";
+    case DischargePhase::fill:
+      return "fill";
+    case DischargePhase::settle:
+      return "settle";
+    case DischargePhase::rest:
+      return "rest";
+    case DischargePhase::discharge:
+      return "discharge";
+    case DischargePhase::done:
+      return "done";
   }
   return "?";
 }
@@ -44,9 +49,13 @@ double steady_flow_rate(const std::vector<LoadCellSample>& samples, double total
 
 SiloDischarge::SiloDischarge(Simulation& sim, SiloDischargeSettings settings, int bean_shape, int gate_wall,
                              int gate_plane)
-    : sim_(sim), settings_(std::move(settings)), bean_shape_(bean_shape), gate_wall_(gate_wall),
+    : sim_(sim),
+      settings_(std::move(settings)),
+      bean_shape_(bean_shape),
+      gate_wall_(gate_wall),
       gate_plane_(gate_plane) {
-  if (!(settings_.load_cell_interval_s > 0.0)) throw std::invalid_argument("load cell interval must be positive");
+  if (!(settings_.load_cell_interval_s > 0.0))
+    throw std::invalid_argument("load cell interval must be positive");
 }
 
 double SiloDischarge::discharged_mass_kg() const {
@@ -78,7 +87,8 @@ void SiloDischarge::maybe_progress(const Observers& obs, DischargePhase phase, d
     phase_wall_start_ = now;
   }
   if (now - last_progress_ < settings_.progress_interval_s) return;
-  const double rate = static_cast<double>(sim_.steps_done() - steps_at_last_progress_) / (now - last_progress_);
+  const double rate =
+      static_cast<double>(sim_.steps_done() - steps_at_last_progress_) / (now - last_progress_);
   char eta[64] = "ETA unknown (runs until settled)";
   if (fraction_done > 0.0 && fraction_done < 1.0) {
     // Phase-local estimate: the rest of this phase at the pace it went so far.
@@ -121,7 +131,8 @@ SiloDischargeResult SiloDischarge::run(const Observers& obs) {
     snapshot_due(DischargePhase::fill);
     sim_.step();
     if (sim_.steps_done() % remove_every == 0) remove_departed();
-    maybe_progress(obs, DischargePhase::fill, static_cast<double>(inserter.inserted()) / static_cast<double>(target));
+    maybe_progress(obs, DischargePhase::fill,
+                   static_cast<double>(inserter.inserted()) / static_cast<double>(target));
   }
   result.bodies_inserted = inserter.inserted();
   result.fill_end_s = sim_.time_s();
@@ -153,7 +164,8 @@ SiloDischargeResult SiloDischarge::run(const Observers& obs) {
   while (sim_.time_s() + 0.5 * dt < rest_end) {
     sim_.step();
     snapshot_due(DischargePhase::rest);
-    maybe_progress(obs, DischargePhase::rest, 1.0 - (rest_end - sim_.time_s()) / std::max(settings_.rest_time_s, dt));
+    maybe_progress(obs, DischargePhase::rest,
+                   1.0 - (rest_end - sim_.time_s()) / std::max(settings_.rest_time_s, dt));
   }
   result.charge_kg = 0.0;
   for (std::size_t b = 0; b < sim_.num_bodies(); ++b) {
@@ -215,7 +227,8 @@ SiloDischargeResult SiloDischarge::run(const Observers& obs) {
   }
   result.end_time_s = sim_.time_s();
   result.discharged_kg = last_mass;
-  result.discharge_time_s = result.emptied || result.jammed ? last_change_time : sim_.time_s() - result.open_time_s;
+  result.discharge_time_s =
+      result.emptied || result.jammed ? last_change_time : sim_.time_s() - result.open_time_s;
   result.flow_rate_kg_s = steady_flow_rate(result.load_cell, last_mass);
   phase_change(DischargePhase::done);
   if (obs.snapshot) obs.snapshot(sim_, DischargePhase::done);

@@ -244,8 +244,7 @@ void Simulation::build_pair_table() {
   for (int a = 0; a < n; ++a) {
     for (int b = 0; b < n; ++b) {
       if (interaction_set_[a * n + b]) {
-        pair_table_.set(a, b, make_pair_coefficients(materials_[a], materials_[b],
-                                                     interactions_[a * n + b]));
+        pair_table_.set(a, b, make_pair_coefficients(materials_[a], materials_[b], interactions_[a * n + b]));
       }
     }
   }
@@ -387,8 +386,8 @@ double Simulation::max_relative_overlap() const {
   double worst = 0.0;
   for (std::size_t p = 0; p < pair_a_.size() && lists_valid_; ++p) {
     const std::uint32_t a = pair_a_[p], b = pair_b_[p];
-    const double delta = sphere_radius_[a] + sphere_radius_[b] -
-                         (sphere_position_[a] - sphere_position_[b]).norm();
+    const double delta =
+        sphere_radius_[a] + sphere_radius_[b] - (sphere_position_[a] - sphere_position_[b]).norm();
     worst = std::max(worst, delta / std::min(sphere_radius_[a], sphere_radius_[b]));
   }
   return worst;
@@ -406,12 +405,12 @@ std::string Simulation::startup_report() const {
   std::ostringstream out;
   std::size_t triangles = 0;
   for (const auto& w : walls_) triangles += w.num_triangles();
-  out << "DEM system: " << num_bodies() << " bodies (" << num_spheres() << " spheres, "
-      << shapes_.size() << " shapes), " << walls_.size() << " wall meshes (" << triangles
-      << " triangles), " << planes_.size() << " planes\n";
+  out << "DEM system: " << num_bodies() << " bodies (" << num_spheres() << " spheres, " << shapes_.size()
+      << " shapes), " << walls_.size() << " wall meshes (" << triangles << " triangles), " << planes_.size()
+      << " planes\n";
   out << "  time step " << settings_.time_step_s << " s = " << 100.0 * rayleigh_fraction()
-      << " % of the Rayleigh time step; rolling resistance "
-      << to_string(settings_.rolling_resistance) << "\n";
+      << " % of the Rayleigh time step; rolling resistance " << to_string(settings_.rolling_resistance)
+      << "\n";
   for (const auto& m : materials_) {
     out << "  material '" << m.name << "': E = " << m.youngs_modulus_Pa << " Pa, nu = " << m.poisson_ratio
         << ", rho = " << m.density_kg_m3 << " kg/m3\n";

@@ -42,9 +42,7 @@ constexpr std::size_t binary_record_bytes = 50;
 
 struct CellKey {
   std::int64_t i, j, k;
-  bool operator==(const CellKey& other) const {
-    return i == other.i && j == other.j && k == other.k;
-  }
+  bool operator==(const CellKey& other) const { return i == other.i && j == other.j && k == other.k; }
 };
 
 struct CellKeyHash {
@@ -138,8 +136,7 @@ public:
       const Vec3 e1 = vertices[t[1]] - vertices[t[0]];
       const Vec3 e2 = vertices[t[2]] - vertices[t[0]];
       const Vec3 e3 = vertices[t[2]] - vertices[t[1]];
-      const double longest_squared =
-          std::max({e1.squaredNorm(), e2.squaredNorm(), e3.squaredNorm()});
+      const double longest_squared = std::max({e1.squaredNorm(), e2.squaredNorm(), e3.squaredNorm()});
       // |e1 x e2| = 2 area; zero up to rounding relative to the triangle's own size.
       return e1.cross(e2).norm() <= 1e-12 * longest_squared;
     };
@@ -284,8 +281,9 @@ public:
     }
     if (in_.bad()) throw std::runtime_error(path_ + ": read error");
     if (!any_solid) {
-      throw std::runtime_error(path_ + ": neither a binary STL (size is not 84 + 50 n bytes) nor an "
-                                       "ASCII STL (no 'solid' line)");
+      throw std::runtime_error(path_ +
+                               ": neither a binary STL (size is not 84 + 50 n bytes) nor an "
+                               "ASCII STL (no 'solid' line)");
     }
     // A missing final "endsolid" is tolerated (some exporters omit it); a cut facet is not.
     if (state != State::before_solid && state != State::in_solid) {
@@ -343,8 +341,7 @@ SurfaceTriangulation read_stl(const std::string& path, double length_scale, doub
     throw std::invalid_argument("read_stl(" + path + "): length_scale must be positive and finite");
   }
   if (!(std::isfinite(merge_tolerance_m) && merge_tolerance_m >= 0.0)) {
-    throw std::invalid_argument("read_stl(" + path +
-                                "): merge_tolerance_m must be finite and not negative");
+    throw std::invalid_argument("read_stl(" + path + "): merge_tolerance_m must be finite and not negative");
   }
   std::ifstream file(path, std::ios::binary | std::ios::ate);
   if (!file) throw std::runtime_error(path + ": cannot open STL file");
@@ -369,8 +366,7 @@ SurfaceTriangulation read_stl(const std::string& path, double length_scale, doub
   return builder.finish();
 }
 
-void write_stl(const SurfaceTriangulation& surface, const std::string& path,
-               const std::string& header) {
+void write_stl(const SurfaceTriangulation& surface, const std::string& path, const std::string& header) {
   const std::size_t n = surface.triangles.size();
   if (n > std::numeric_limits<std::uint32_t>::max()) {
     throw std::invalid_argument("write_stl(" + path + "): too many triangles for a binary STL");
@@ -379,8 +375,7 @@ void write_stl(const SurfaceTriangulation& surface, const std::string& path,
     for (const std::uint32_t v : t) {
       if (v >= surface.vertices.size()) {
         throw std::invalid_argument("write_stl(" + path + "): a triangle refers to vertex " +
-                                    std::to_string(v) + " of " +
-                                    std::to_string(surface.vertices.size()));
+                                    std::to_string(v) + " of " + std::to_string(surface.vertices.size()));
       }
     }
   }

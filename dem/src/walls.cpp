@@ -44,10 +44,12 @@ ClosestPoint closest_point_on_triangle(const Vec3& p, const Vec3& a, const Vec3&
   return {a + ab * v + ac * w, TriangleFeature::face, 0};
 }
 
-TriangleMeshWall::TriangleMeshWall(std::string name, const SurfaceTriangulation& surface,
-                                   int material)
-    : name_(std::move(name)), material_(material), vertices_(surface.vertices),
-      triangles_(surface.triangles), regions_(surface.region) {
+TriangleMeshWall::TriangleMeshWall(std::string name, const SurfaceTriangulation& surface, int material)
+    : name_(std::move(name)),
+      material_(material),
+      vertices_(surface.vertices),
+      triangles_(surface.triangles),
+      regions_(surface.region) {
   if (!regions_.empty() && regions_.size() != triangles_.size()) {
     throw std::invalid_argument("wall '" + name_ + "': one region tag per triangle expected");
   }

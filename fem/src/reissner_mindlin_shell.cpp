@@ -2,12 +2,12 @@
 
 #include <deal.II/base/quadrature.h>
 #include <deal.II/base/quadrature_lib.h>
+#include <deal.II/dofs/dof_accessor.h>
 #include <deal.II/dofs/dof_tools.h>
 #include <deal.II/fe/fe_q.h>
 #include <deal.II/fe/fe_values.h>
 #include <deal.II/grid/tria_accessor.h>
 #include <deal.II/grid/tria_iterator.h>
-#include <deal.II/dofs/dof_accessor.h>
 #include <deal.II/lac/dynamic_sparsity_pattern.h>
 #include <deal.II/lac/full_matrix.h>
 #include <deal.II/lac/sparse_direct.h>
@@ -33,8 +33,7 @@ Tensor<1, 3> column(const dealii::DerivativeForm<1, 2, 3>& j, unsigned int a) {
 }
 
 /// d a_a / d xi_b.
-Tensor<1, 3> column_derivative(const dealii::DerivativeForm<2, 2, 3>& h, unsigned int a,
-                               unsigned int b) {
+Tensor<1, 3> column_derivative(const dealii::DerivativeForm<2, 2, 3>& h, unsigned int a, unsigned int b) {
   Tensor<1, 3> c;
   for (unsigned int i = 0; i < 3; ++i) c[i] = h[i][a][b];
   return c;
@@ -91,20 +90,17 @@ Tensor<2, 3> membrane_strain(const SurfacePoint& s, const Tensor<2, 3>& grad_u) 
   return sym(s.projector * grad_u * s.projector);
 }
 
-Tensor<2, 3> bending_strain(const SurfacePoint& s, const Tensor<2, 3>& grad_u,
-                            const Tensor<1, 3>& theta, const Tensor<2, 3>& grad_theta) {
+Tensor<2, 3> bending_strain(const SurfacePoint& s, const Tensor<2, 3>& grad_u, const Tensor<1, 3>& theta,
+                            const Tensor<2, 3>& grad_theta) {
   const Tensor<2, 3> grad_d = skew(theta) * s.weingarten - skew(s.normal) * grad_theta;
   return sym(s.projector * (grad_d + dealii::transpose(grad_u) * s.weingarten) * s.projector);
 }
 
-Tensor<1, 3> shear_strain(const SurfacePoint& s, const Tensor<2, 3>& grad_u,
-                          const Tensor<1, 3>& theta) {
-  return s.projector * (dealii::transpose(grad_u) * s.normal) +
-         dealii::cross_product_3d(theta, s.normal);
+Tensor<1, 3> shear_strain(const SurfacePoint& s, const Tensor<2, 3>& grad_u, const Tensor<1, 3>& theta) {
+  return s.projector * (dealii::transpose(grad_u) * s.normal) + dealii::cross_product_3d(theta, s.normal);
 }
 
-double drilling_strain(const SurfacePoint& s, const Tensor<2, 3>& grad_u,
-                       const Tensor<1, 3>& theta) {
+double drilling_strain(const SurfacePoint& s, const Tensor<2, 3>& grad_u, const Tensor<1, 3>& theta) {
   const double w_n = 0.5 * (s.t2 * (grad_u * s.t1) - s.t1 * (grad_u * s.t2));
   return theta * s.normal - w_n;
 }
@@ -119,10 +115,9 @@ Tensor<2, 3> plane_stress(const SurfacePoint& s, double youngs_modulus, double p
 
 namespace sk = shell_kinematics;
 
-ReissnerMindlinShell::ReissnerMindlinShell(
-    const dealii::Triangulation<2, 3>& triangulation,
-    std::map<dealii::types::material_id, ShellMaterial> materials,
-    const ShellParameters& parameters)
+ReissnerMindlinShell::ReissnerMindlinShell(const dealii::Triangulation<2, 3>& triangulation,
+                                           std::map<dealii::types::material_id, ShellMaterial> materials,
+                                           const ShellParameters& parameters)
     : triangulation_(&triangulation),
       materials_(std::move(materials)),
       parameters_(parameters),
@@ -215,8 +210,7 @@ void ReissnerMindlinShell::assemble_system(double pressure_Pa) {
     cell_matrix = 0.0;
     cell_rhs = 0.0;
     for (const unsigned int q : fe_values.quadrature_point_indices()) {
-      const sk::SurfacePoint s =
-          sk::surface_point(fe_values.jacobian(q), fe_values.jacobian_grad(q));
+      const sk::SurfacePoint s = sk::surface_point(fe_values.jacobian(q), fe_values.jacobian_grad(q));
       for (unsigned int i = 0; i < n; ++i) {
         const unsigned int c = component[i];
         const double phi = fe_values.shape_value(i, q);
@@ -279,9 +273,8 @@ double ReissnerMindlinShell::energy(const dealii::Vector<double>& field) const {
   return 0.5 * stiffness_.matrix_norm_square(field);
 }
 
-ShellPointResult ReissnerMindlinShell::result_at(
-    const dealii::DoFHandler<2, 3>::active_cell_iterator& cell,
-    const dealii::Point<2>& unit_point) const {
+ShellPointResult ReissnerMindlinShell::result_at(const dealii::DoFHandler<2, 3>::active_cell_iterator& cell,
+                                                 const dealii::Point<2>& unit_point) const {
   const dealii::Quadrature<2> quadrature(unit_point);
   dealii::FEValues<2, 3> fe_values(mapping_, fe_, quadrature,
                                    dealii::update_values | dealii::update_gradients |
@@ -309,11 +302,9 @@ ShellPointResult ReissnerMindlinShell::result_at(
   r.membrane_force =
       t * sk::plane_stress(s, m.youngs_modulus_Pa, m.poisson_ratio, sk::membrane_strain(s, grad_u[0]));
   r.bending_moment =
-      (t * t * t / 12.0) *
-      sk::plane_stress(s, m.youngs_modulus_Pa, m.poisson_ratio,
-                       sk::bending_strain(s, grad_u[0], theta[0], grad_theta[0]));
-  r.shear_force =
-      parameters_.shear_correction * shear_modulus * t * sk::shear_strain(s, grad_u[0], theta[0]);
+      (t * t * t / 12.0) * sk::plane_stress(s, m.youngs_modulus_Pa, m.poisson_ratio,
+                                            sk::bending_strain(s, grad_u[0], theta[0], grad_theta[0]));
+  r.shear_force = parameters_.shear_correction * shear_modulus * t * sk::shear_strain(s, grad_u[0], theta[0]);
   r.thickness_m = t;
   return r;
 }

@@ -84,17 +84,17 @@ ShellMidsurface shell_midsurface(const SiloGeometry& geometry) {
   // The inner cone's meridian through (r_o, 0) offset by h = t_h/2 along (sin a, -cos a) passes
   // through (r_o + h sin a, -h cos a) with slope dr/dz = 1/tan a, so at z = 0:
   // r_o + h sin a + h cos a / tan a = r_o + h / sin a.
-  m.orifice_radius_m =
-      geometry.orifice_radius_m() + 0.5 * geometry.hopper_wall_thickness_m / std::sin(alpha);
+  m.orifice_radius_m = geometry.orifice_radius_m() + 0.5 * geometry.hopper_wall_thickness_m / std::sin(alpha);
   m.crease_z_m = (m.barrel_radius_m - m.orifice_radius_m) * std::tan(alpha);
   m.top_z_m = geometry.top_z_m();
   if (!(m.crease_z_m > 0.0))
     throw std::invalid_argument(
         "shell_midsurface: the hopper's midsurface does not meet the barrel's above the orifice "
-        "plane (R + t_b/2 <= r_o + t_h/(2 sin a)); crease z = " + std::to_string(m.crease_z_m));
+        "plane (R + t_b/2 <= r_o + t_h/(2 sin a)); crease z = " +
+        std::to_string(m.crease_z_m));
   if (!(m.crease_z_m < m.top_z_m))
-    throw std::invalid_argument("shell_midsurface: the crease ring (z = " +
-                                std::to_string(m.crease_z_m) + ") is not below the top rim");
+    throw std::invalid_argument("shell_midsurface: the crease ring (z = " + std::to_string(m.crease_z_m) +
+                                ") is not below the top rim");
   return m;
 }
 
@@ -105,9 +105,8 @@ MeridionalCells meridional_cells(const ShellMidsurface& m, const ShellMeshResolu
   const double width_barrel = 2.0 * pi * m.barrel_radius_m / n_c;
   const double width_hopper = pi * (m.barrel_radius_m + m.orifice_radius_m) / n_c;
   MeridionalCells cells{};
-  cells.barrel = resolution.barrel_meridional_cells != 0
-                     ? resolution.barrel_meridional_cells
-                     : at_least_one(m.barrel_height_m() / width_barrel);
+  cells.barrel = resolution.barrel_meridional_cells != 0 ? resolution.barrel_meridional_cells
+                                                         : at_least_one(m.barrel_height_m() / width_barrel);
   cells.hopper = resolution.hopper_meridional_cells != 0
                      ? resolution.hopper_meridional_cells
                      : at_least_one(m.hopper_slant_length_m() / width_hopper);
@@ -187,8 +186,7 @@ void make_shell_midsurface(const SiloGeometry& geometry, const ShellMeshResoluti
   const dealii::Tensor<1, 3> axis({0.0, 0.0, 1.0});
   const dealii::Point<3> origin;
   triangulation.set_manifold(shell_ids::barrel, dealii::CylindricalManifold<2, 3>(axis, origin));
-  triangulation.set_manifold(shell_ids::crease_manifold,
-                             dealii::CylindricalManifold<2, 3>(axis, origin));
+  triangulation.set_manifold(shell_ids::crease_manifold, dealii::CylindricalManifold<2, 3>(axis, origin));
   triangulation.set_manifold(
       shell_ids::hopper,
       ConicalManifold(m.orifice_radius_m, 0.0, 1.0 / std::tan(m.hopper_angle_to_horizontal_rad)));

@@ -105,15 +105,13 @@ void validate(const SiloGeometry& g) {
   }
   if (!(g.orifice_diameter_m < g.barrel_inner_diameter_m)) {
     std::ostringstream requirement;
-    requirement << "must be smaller than barrel_inner_diameter_m (" << g.barrel_inner_diameter_m
-                << " m)";
+    requirement << "must be smaller than barrel_inner_diameter_m (" << g.barrel_inner_diameter_m << " m)";
     reject("orifice_diameter_m", g.orifice_diameter_m, "m", requirement.str());
   }
   const double R = g.barrel_radius_m();
-  for (const auto& [field, thickness] : {std::pair<const char*, double>{"barrel_wall_thickness_m",
-                                                                        g.barrel_wall_thickness_m},
-                                         std::pair<const char*, double>{"hopper_wall_thickness_m",
-                                                                        g.hopper_wall_thickness_m}}) {
+  for (const auto& [field, thickness] :
+       {std::pair<const char*, double>{"barrel_wall_thickness_m", g.barrel_wall_thickness_m},
+        std::pair<const char*, double>{"hopper_wall_thickness_m", g.hopper_wall_thickness_m}}) {
     require_positive(field, thickness);
     if (!(thickness < R)) {
       std::ostringstream requirement;
@@ -206,8 +204,8 @@ bool sensor_contains(const SiloGeometry& g, const WallSensor& sensor, const Eige
   if (std::abs(s_point - s_center) > half_side + edge_tolerance_m) return false;
 
   const double r_point = g.inner_radius_at(location.z_m);
-  const double arc = r_point * std::abs(angle_difference_deg(location.theta_deg, sensor.theta_deg)) *
-                     deg_to_rad;
+  const double arc =
+      r_point * std::abs(angle_difference_deg(location.theta_deg, sensor.theta_deg)) * deg_to_rad;
   return arc <= half_side + edge_tolerance_m;
 }
 

@@ -64,16 +64,17 @@ std::vector<Ring> ring_positions(const SiloGeometry& g, const WallMeshResolution
 
   const double ring_count = static_cast<double>(hopper_intervals + barrel_intervals + 1);
   if (ring_count * N > static_cast<double>(std::numeric_limits<std::uint32_t>::max())) {
-    throw std::invalid_argument("generate_wall_mesh: too many vertices for 32-bit indices; "
-                                "raise max_meridional_edge_m or lower circumferential_segments");
+    throw std::invalid_argument(
+        "generate_wall_mesh: too many vertices for 32-bit indices; "
+        "raise max_meridional_edge_m or lower circumferential_segments");
   }
 
   std::vector<Ring> rings;
   rings.reserve(hopper_intervals + barrel_intervals + 1);
   for (std::size_t i = 0; i < hopper_intervals; ++i) {
     const double fraction = static_cast<double>(i) / static_cast<double>(hopper_intervals);
-    const double r = graded_hopper ? r_o * std::pow(ratio, static_cast<double>(i))
-                                   : r_o + fraction * (R - r_o);
+    const double r =
+        graded_hopper ? r_o * std::pow(ratio, static_cast<double>(i)) : r_o + fraction * (R - r_o);
     // z from r along the straight meridian, so that each vertex lies on the exact cone.
     rings.push_back({z_t * (r - r_o) / (R - r_o), r});
   }
@@ -113,8 +114,7 @@ silo::dem::SurfaceTriangulation generate_wall_mesh(const SiloGeometry& g,
   for (const Ring& ring : rings) {
     for (std::uint32_t j = 0; j < N; ++j) {
       const double theta = 2.0 * silo::dem::pi * static_cast<double>(j) / static_cast<double>(N);
-      mesh.vertices.emplace_back(ring.radius_m * std::cos(theta), ring.radius_m * std::sin(theta),
-                                 ring.z_m);
+      mesh.vertices.emplace_back(ring.radius_m * std::cos(theta), ring.radius_m * std::sin(theta), ring.z_m);
     }
   }
 
@@ -123,8 +123,8 @@ silo::dem::SurfaceTriangulation generate_wall_mesh(const SiloGeometry& g,
   mesh.region.reserve(triangle_count);
   for (std::uint32_t band = 0; band + 1 < ring_count; ++band) {
     // Bands whose lower ring is below the transition are on the cone.
-    const int region = rings[band].z_m < z_t ? static_cast<int>(WallRegion::hopper)
-                                             : static_cast<int>(WallRegion::barrel);
+    const int region =
+        rings[band].z_m < z_t ? static_cast<int>(WallRegion::hopper) : static_cast<int>(WallRegion::barrel);
     for (std::uint32_t j = 0; j < N; ++j) {
       const std::uint32_t j_next = (j + 1) % N;
       const std::uint32_t lower = band * N + j;            // (band, j)

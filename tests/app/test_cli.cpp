@@ -8,6 +8,9 @@
 #include <sstream>
 #include <string>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 
 namespace {
@@ -18,12 +21,16 @@ struct Result {
 };
 
 Result run(const std::string& args) {
-  const fs::path log = fs::temp_directory_path() / ("silo_cli_" + std::to_string(std::rand()) + ".log");
+  // ctest runs several test processes at once: the log name must be unique across processes.
+  static int calls = 0;
+  const fs::path log = fs::temp_directory_path() /
+                       ("silo_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".log");
   const std::string command = std::string(SILO_EXECUTABLE) + " " + args + " > " + log.string() + " 2>&1";
   const int status = std::system(command.c_str());
   std::ifstream in(log);
   std::stringstream text;
   text << in.rdbuf();
+  in.close();
   fs::remove(log);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
 }
@@ -45,7 +52,8 @@ fs::path write_tiny_case(const fs::path& dir, const std::string& extra = "") {
          "subsection Bean\n  set Diameter = 0.00788\n  set Density = 1200\n  set Young's modulus = 2.9329e9\n"
          "  set Poisson's ratio = 0.138\nend\n"
          "subsection Procedure\n  set Fill count = 80\n  set Insertion rate = 4000\n  set Rest time = 0.02\n"
-         "  set Maximum settle time = 0.5\n  set Settled kinetic energy = 1e-6\n  set Maximum discharge time = 3\nend\n"
+         "  set Maximum settle time = 0.5\n  set Settled kinetic energy = 1e-6\n  set Maximum discharge time "
+         "= 3\nend\n"
          "subsection Output\n  set Snapshot interval = 0.1\nend\n"
       << extra;
   return deck;
@@ -54,8 +62,9 @@ fs::path write_tiny_case(const fs::path& dir, const std::string& extra = "") {
 class SiloCli : public ::testing::Test {
 protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("silo_cli_test_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                        "_" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("silo_cli_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

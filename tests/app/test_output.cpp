@@ -234,15 +234,14 @@ TEST_F(CsvWriterTest, WrongColumnCountThrows) {
 
 TEST_F(CsvWriterTest, ColumnNameWithoutUnitSuffixThrows) {
   const fs::path file = dir_ / "series.csv";
-  const std::vector<std::vector<std::string>> bad_headers = {
-      {"time_s", "mass"},      // no unit
-      {"_s"},                  // a unit without a quantity
-      {"time_"},               // a '_' without a unit
-      {""},                    //
-      {"mass kg"},             // whitespace
-      {"mass,total_kg"},       // would split the header
-      {"time_s", "time_s"},    // twice the same column
-      {}};                     // no column at all
+  const std::vector<std::vector<std::string>> bad_headers = {{"time_s", "mass"},  // no unit
+                                                             {"_s"},              // a unit without a quantity
+                                                             {"time_"},           // a '_' without a unit
+                                                             {""},                //
+                                                             {"mass kg"},         // whitespace
+                                                             {"mass,total_kg"},   // would split the header
+                                                             {"time_s", "time_s"},  // twice the same column
+                                                             {}};                   // no column at all
   for (const auto& header : bad_headers) {
     EXPECT_THROW(CsvWriter(file, header), std::invalid_argument)
         << (header.empty() ? std::string("(none)") : header.back());
@@ -250,8 +249,8 @@ TEST_F(CsvWriterTest, ColumnNameWithoutUnitSuffixThrows) {
   // Refused before anything was opened.
   EXPECT_FALSE(fs::exists(file.string() + ".partial"));
   EXPECT_FALSE(fs::exists(file));
-  EXPECT_NO_THROW(CsvWriter(dir_ / "ok.csv", {"time_s", "porosity_1", "contacts_count",
-                                              "torque_N_m", "flow_rate_kg_s"}));
+  EXPECT_NO_THROW(
+      CsvWriter(dir_ / "ok.csv", {"time_s", "porosity_1", "contacts_count", "torque_N_m", "flow_rate_kg_s"}));
 }
 
 TEST_F(CsvWriterTest, PartialFileExistsBeforeCloseAndIsRenamedAfter) {
@@ -265,7 +264,7 @@ TEST_F(CsvWriterTest, PartialFileExistsBeforeCloseAndIsRenamedAfter) {
   csv.flush();
   EXPECT_TRUE(fs::exists(partial));
   EXPECT_EQ(read_text(partial), "time_s,mass_kg\n0.25,3\n");  // flushed rows are on disk
-  EXPECT_EQ(read_text(file), "results of an older run\n");   // not yet replaced
+  EXPECT_EQ(read_text(file), "results of an older run\n");    // not yet replaced
   csv.close();
   EXPECT_FALSE(csv.is_open());
   EXPECT_FALSE(fs::exists(partial));
@@ -335,8 +334,7 @@ TEST_F(RunManifestTest, WrittenFileHoldsRunInformationAndFieldsSet) {
 TEST_F(RunManifestTest, TimestampsAreIso8601Utc) {
   using std::chrono::system_clock;
   EXPECT_EQ(silo::app::iso8601_utc(system_clock::from_time_t(0)), "1970-01-01T00:00:00Z");
-  EXPECT_EQ(silo::app::iso8601_utc(system_clock::from_time_t(1797267792)),
-            "2026-12-14T17:03:12Z");
+  EXPECT_EQ(silo::app::iso8601_utc(system_clock::from_time_t(1797267792)), "2026-12-14T17:03:12Z");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -417,8 +415,7 @@ TEST_F(ParticleVtkWriterTest, SnapshotsReadBackWithVtkAndAreListedInTheCollectio
   ASSERT_TRUE(radius && diameter && velocity && speed);
   // The reader makes a UInt64 array of the platform's 64-bit type (vtkUnsignedLongArray on
   // Linux), not a vtkTypeUInt64Array: down-cast by value type.
-  auto* body_id = vtkArrayDownCast<vtkAOSDataArrayTemplate<vtkTypeUInt64>>(
-      pd->GetAbstractArray("body_id"));
+  auto* body_id = vtkArrayDownCast<vtkAOSDataArrayTemplate<vtkTypeUInt64>>(pd->GetAbstractArray("body_id"));
   vtkIntArray* material = vtkIntArray::SafeDownCast(pd->GetAbstractArray("material"));
   ASSERT_NE(body_id, nullptr) << "body_id missing or not UInt64";
   EXPECT_EQ(body_id->GetDataType(), VTK_TYPE_UINT64);
@@ -454,8 +451,7 @@ TEST_F(ParticleVtkWriterTest, SnapshotsReadBackWithVtkAndAreListedInTheCollectio
   ASSERT_NE(none, nullptr);
   EXPECT_EQ(none->GetNumberOfPoints(), 0);
   EXPECT_EQ(none->GetNumberOfVerts(), 0);
-  for (const char* name :
-       {"radius_m", "diameter_m", "velocity_m_s", "speed_m_s", "body_id", "material"}) {
+  for (const char* name : {"radius_m", "diameter_m", "velocity_m_s", "speed_m_s", "body_id", "material"}) {
     vtkAbstractArray* a = none->GetPointData()->GetAbstractArray(name);
     ASSERT_NE(a, nullptr) << name;
     EXPECT_EQ(a->GetNumberOfTuples(), 0) << name;
@@ -492,11 +488,21 @@ TEST_F(ParticleVtkWriterTest, ArraysOfWrongLengthThrow) {
   for (int which = 0; which < 5; ++which) {
     ParticleSnapshot bad = good;
     switch (which) {
-      case 0: bad.radius_m.pop_back(); break;
-      case 1: bad.velocity_m_s.push_back({0, 0, 0}); break;
-      case 2: bad.body_id.clear(); break;
-      case 3: bad.material.pop_back(); break;
-      default: bad.position_m.pop_back(); break;
+      case 0:
+        bad.radius_m.pop_back();
+        break;
+      case 1:
+        bad.velocity_m_s.push_back({0, 0, 0});
+        break;
+      case 2:
+        bad.body_id.clear();
+        break;
+      case 3:
+        bad.material.pop_back();
+        break;
+      default:
+        bad.position_m.pop_back();
+        break;
     }
     EXPECT_THROW(writer.write(bad), std::invalid_argument) << "case " << which;
   }

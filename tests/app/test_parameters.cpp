@@ -73,8 +73,7 @@ protected:
   fs::path dir_;
 };
 
-const std::string kReferenceDeck = std::string(SILO_SOURCE_DIR) +
-                                   "/cases/reference/soy12_d40_reduced.prm";
+const std::string kReferenceDeck = std::string(SILO_SOURCE_DIR) + "/cases/reference/soy12_d40_reduced.prm";
 
 void expect_same(const CaseParameters& a, const CaseParameters& b) {
   EXPECT_EQ(a.run.seed, b.run.seed);
@@ -106,8 +105,8 @@ void expect_same(const CaseParameters& a, const CaseParameters& b) {
   EXPECT_DOUBLE_EQ(a.wall_material.youngs_modulus_Pa, b.wall_material.youngs_modulus_Pa);
   EXPECT_DOUBLE_EQ(a.wall_material.poisson_ratio, b.wall_material.poisson_ratio);
 
-  for (const auto& [x, y] : {std::pair(a.particle_particle, b.particle_particle),
-                             std::pair(a.particle_wall, b.particle_wall)}) {
+  for (const auto& [x, y] :
+       {std::pair(a.particle_particle, b.particle_particle), std::pair(a.particle_wall, b.particle_wall)}) {
     EXPECT_DOUBLE_EQ(x.restitution, y.restitution);
     EXPECT_DOUBLE_EQ(x.friction, y.friction);
     EXPECT_DOUBLE_EQ(x.rolling_friction, y.rolling_friction);
@@ -118,8 +117,7 @@ void expect_same(const CaseParameters& a, const CaseParameters& b) {
   EXPECT_DOUBLE_EQ(a.contact_model.rolling_damping_ratio, b.contact_model.rolling_damping_ratio);
 
   EXPECT_DOUBLE_EQ(a.integration.time_step_s, b.integration.time_step_s);
-  EXPECT_DOUBLE_EQ(a.integration.reduced_youngs_modulus_Pa,
-                   b.integration.reduced_youngs_modulus_Pa);
+  EXPECT_DOUBLE_EQ(a.integration.reduced_youngs_modulus_Pa, b.integration.reduced_youngs_modulus_Pa);
   EXPECT_DOUBLE_EQ(a.integration.gravity_m_s2, b.integration.gravity_m_s2);
   EXPECT_DOUBLE_EQ(a.integration.skin_fraction, b.integration.skin_fraction);
 
@@ -175,8 +173,7 @@ TEST_F(DeckTest, MalformedNumberIsRejected) {
       "  set Orifice diameter = abc\n"
       "end\n",
       2, "Geometry/Orifice diameter");
-  EXPECT_TRUE(contains(e, "value 'abc' is not a Double in [0, 10] (m)"))
-      << (e ? e->what() : "");
+  EXPECT_TRUE(contains(e, "value 'abc' is not a Double in [0, 10] (m)")) << (e ? e->what() : "");
 }
 
 TEST_F(DeckTest, NegativeDiameterFailsItsPattern) {
@@ -186,8 +183,7 @@ TEST_F(DeckTest, NegativeDiameterFailsItsPattern) {
       "  set Diameter = -0.008\n"
       "end\n",
       3, "Bean/Diameter");
-  EXPECT_TRUE(contains(e, "value '-0.008' is not a Double in [0, 1] (m)"))
-      << (e ? e->what() : "");
+  EXPECT_TRUE(contains(e, "value '-0.008' is not a Double in [0, 1] (m)")) << (e ? e->what() : "");
 }
 
 TEST_F(DeckTest, RestitutionZeroIsRejected) {
@@ -226,8 +222,7 @@ TEST_F(DeckTest, OrificeWiderThanBarrelIsRejected) {
       "  set Orifice diameter      = 0.200\n"
       "end\n",
       3, "Geometry/Orifice diameter");
-  EXPECT_TRUE(contains(e, "'Geometry/Barrel inner diameter' = '0.150' (line 2)"))
-      << (e ? e->what() : "");
+  EXPECT_TRUE(contains(e, "'Geometry/Barrel inner diameter' = '0.150' (line 2)")) << (e ? e->what() : "");
 }
 
 TEST_F(DeckTest, PairCheckPointsAtTheLineTheDeckSet) {
@@ -237,8 +232,7 @@ TEST_F(DeckTest, PairCheckPointsAtTheLineTheDeckSet) {
       "  set Barrel inner diameter = 0.030\n"
       "end\n",
       2, "Geometry/Barrel inner diameter");
-  EXPECT_TRUE(contains(e, "'Geometry/Orifice diameter' = '0.04' (default)"))
-      << (e ? e->what() : "");
+  EXPECT_TRUE(contains(e, "'Geometry/Orifice diameter' = '0.04' (default)")) << (e ? e->what() : "");
 }
 
 TEST_F(DeckTest, ClumpWiderThanLongIsRejected) {
@@ -281,8 +275,7 @@ TEST_F(DeckTest, ReducedModulusAboveMeasuredIsRejected) {
       "  set Reduced Young's modulus = 5e9\n"
       "end\n",
       3, "Integration/Reduced Young's modulus");
-  EXPECT_TRUE(contains(e, "'Bean/Young's modulus' = '2.9329e+09' (default)"))
-      << (e ? e->what() : "");
+  EXPECT_TRUE(contains(e, "'Bean/Young's modulus' = '2.9329e+09' (default)")) << (e ? e->what() : "");
 }
 
 TEST_F(DeckTest, MissingDeckFileIsRejected) {
@@ -404,8 +397,8 @@ TEST(ReferenceDeck, EmbeddedDefaultIsTheReferenceDeck) {
   std::ostringstream text;
   text << in.rdbuf();
   EXPECT_EQ(std::string(silo::app::embedded_default_case_text()), text.str());
-  const CaseParameters embedded = parse_case_text(silo::app::embedded_default_case_text(),
-                                                  silo::app::embedded_default_case_name());
+  const CaseParameters embedded =
+      parse_case_text(silo::app::embedded_default_case_text(), silo::app::embedded_default_case_name());
   EXPECT_EQ(embedded.source, silo::app::embedded_default_case_name());
   expect_same(embedded, parse_case_file(kReferenceDeck));
 }
@@ -439,9 +432,8 @@ TEST(AsParsed, RecordsEveryEntryAsWritten) {
   EXPECT_EQ(c.as_parsed.at("Geometry").at("Orifice diameter"), "0.040");
   EXPECT_EQ(c.as_parsed.at("Integration").at("Reduced Young's modulus"), "5e7");
   EXPECT_EQ(c.as_parsed.at("Contact model").at("Rolling resistance"), "type A");
-  for (const char* subsection :
-       {"Run", "Geometry", "Bean", "Wall material", "Particle-particle", "Particle-wall",
-        "Contact model", "Integration", "Procedure", "Output"})
+  for (const char* subsection : {"Run", "Geometry", "Bean", "Wall material", "Particle-particle",
+                                 "Particle-wall", "Contact model", "Integration", "Procedure", "Output"})
     EXPECT_TRUE(c.as_parsed.contains(subsection)) << subsection;
 }
 

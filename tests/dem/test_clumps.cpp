@@ -3,8 +3,8 @@
 // splitting) against Euler's equations, and a clump at rest on a plane carrying its weight.
 #include "dem_test_support.hpp"
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <array>
@@ -60,7 +60,8 @@ VoxelMoments voxel_union(const std::vector<ClumpSphere>& spheres, double rho, in
   const Vec3 mid = 0.5 * (lo + hi);
   const double h = (hi - lo).maxCoeff() / n;
   std::array<int, 3> cells{};
-  for (int d = 0; d < 3; ++d) cells[static_cast<std::size_t>(d)] = static_cast<int>(std::ceil((hi - lo)[d] / h)) + 2;
+  for (int d = 0; d < 3; ++d)
+    cells[static_cast<std::size_t>(d)] = static_cast<int>(std::ceil((hi - lo)[d] / h)) + 2;
   // Coordinates relative to the box centre, to keep the raw second moments free of cancellation.
   const Vec3 origin = -0.5 * h * Vec3(cells[0], cells[1], cells[2]);
   std::vector<char> inside(static_cast<std::size_t>(cells[2]));
@@ -79,7 +80,8 @@ VoxelMoments voxel_union(const std::vector<ClumpSphere>& spheres, double rho, in
         const double half = std::sqrt(r2 - rho2);
         // Voxels k whose midpoint z_k = origin.z + (k + 1/2) h lies strictly inside the chord.
         const int k_lo = std::max(0, static_cast<int>(std::floor((c.z() - half - origin.z()) / h - 0.5)));
-        const int k_hi = std::min(cells[2] - 1, static_cast<int>(std::ceil((c.z() + half - origin.z()) / h - 0.5)));
+        const int k_hi =
+            std::min(cells[2] - 1, static_cast<int>(std::ceil((c.z() + half - origin.z()) / h - 0.5)));
         for (int k = k_lo; k <= k_hi; ++k) {
           const double z = origin.z() + (k + 0.5) * h;
           const double dz = z - c.z();
@@ -173,7 +175,7 @@ VoxelMoments two_sphere_closed_form(double r, double a, const Vec3& e, const Vec
   auto between = [&](auto antiderivative) { return antiderivative(r) - antiderivative(-a); };
   const double r2 = r * r, r4 = r2 * r2, a2 = a * a;
   const double area = between([&](double u) { return r2 * u - u * u * u / 3.0; });  // int (r^2 - u^2)
-  const double quartic = between([&](double u) {  // int (r^2 - u^2)^2
+  const double quartic = between([&](double u) {                                    // int (r^2 - u^2)^2
     return r4 * u - 2.0 * r2 * u * u * u / 3.0 + std::pow(u, 5) / 5.0;
   });
   const double shifted = between([&](double u) {  // int (u + a)^2 (r^2 - u^2)
@@ -230,7 +232,8 @@ TEST(ClumpMassProperties, SeparateSpheresMatchTheClosedFormTo1e12) {
   const BodyShape shape = make_clump_shape(spheres, density, 0);
   Eigen::SelfAdjointEigenSolver<Mat3> eigen(exact.inertia_kg_m2);
   for (int k = 0; k < 3; ++k) {
-    EXPECT_NEAR(shape.principal_inertia_kg_m2[k], eigen.eigenvalues()[k], 1e-12 * exact.inertia_kg_m2.trace());
+    EXPECT_NEAR(shape.principal_inertia_kg_m2[k], eigen.eigenvalues()[k],
+                1e-12 * exact.inertia_kg_m2.trace());
   }
   EXPECT_LT(tensor_error(description_inertia(shape), exact.inertia_kg_m2), 1e-12);
   EXPECT_NEAR(shape.mass_kg, density * exact.volume_m3, 1e-12 * density * exact.volume_m3);
@@ -281,7 +284,8 @@ void expect_matches_voxels(const BodyShape& shape, const std::vector<ClumpSphere
   // The principal-frame spheres map back onto the described ones.
   ASSERT_EQ(shape.spheres.size(), described.size());
   for (std::size_t i = 0; i < described.size(); ++i) {
-    const Vec3 back = shape.principal_to_description * shape.spheres[i].centre_m + shape.centre_of_mass_in_description_m;
+    const Vec3 back =
+        shape.principal_to_description * shape.spheres[i].centre_m + shape.centre_of_mass_in_description_m;
     EXPECT_LT((back - described[i].centre_m).norm(), 1e-12 * size);
   }
 }
@@ -400,7 +404,9 @@ struct FreeBody {
     // Identity orientation: at t = 0 the principal frame is the world frame.
     sim.add_body(sim.add_shape(shape), Vec3::Zero(), Quat::Identity(), Vec3::Zero(), omega_body);
   }
-  Vec3 body_frame_momentum() const { return sim.body_orientation(0).conjugate() * sim.body_angular_momentum(0); }
+  Vec3 body_frame_momentum() const {
+    return sim.body_orientation(0).conjugate() * sim.body_angular_momentum(0);
+  }
 };
 
 /// Euler's equations of the free rigid body in the body frame, dL/dt = L x (L / I), by RK4.
@@ -561,8 +567,9 @@ TEST(ClumpResting, FlatClumpOnAPlaneCarriesItsWeight) {
     const char* name;
     BodyShape shape;
   };
-  for (const Case& c : {Case{"unequal triangle", make_clump_shape(triangle, density, 0)},
-                        Case{"bean on its side", make_three_sphere_bean(14.61e-3, 8.74e-3, 9.69e-3, density, 0)}}) {
+  for (const Case& c :
+       {Case{"unequal triangle", make_clump_shape(triangle, density, 0)},
+        Case{"bean on its side", make_three_sphere_bean(14.61e-3, 8.74e-3, 9.69e-3, density, 0)}}) {
     SCOPED_TRACE(c.name);
     Simulation sim(small_box_settings(1e-5, 0.1));
     const int m = sim.add_material({"bean", density, 5e7, 0.25});
@@ -647,7 +654,8 @@ TEST(ClumpRestitution, TwoFlatClumpsMeetingFaceToFaceReboundWithTheInputRestitut
     const std::size_t top = sim.body_position(0).z() > sim.body_position(1).z() ? 0 : 1;
     return sim.body_velocity(top).z() - sim.body_velocity(1 - top).z();
   };
-  while (gap_rate() < 0.0 || std::abs(sim.body_position(0).z() - sim.body_position(1).z()) < 2 * r) sim.step();
+  while (gap_rate() < 0.0 || std::abs(sim.body_position(0).z() - sim.body_position(1).z()) < 2 * r)
+    sim.step();
   EXPECT_NEAR(gap_rate() / (2 * v), e, 0.02 * e);
 }
 

@@ -123,7 +123,8 @@ TEST(SettledColumn, WallAndFloorCarryTheWeightAndThePressureSaturatesAsJanssen) 
     Mat3 love = Mat3::Zero();
     sim.for_each_contact([&](std::size_t a, std::size_t c, const Vec3& f) {
       const Vec3 mid = 0.5 * (sim.sphere_position(a) + sim.sphere_position(c));
-      if (mid.z() >= z_lo && mid.z() < z_hi) love += f * (sim.sphere_position(a) - sim.sphere_position(c)).transpose();
+      if (mid.z() >= z_lo && mid.z() < z_hi)
+        love += f * (sim.sphere_position(a) - sim.sphere_position(c)).transpose();
     });
     love /= cross_section * bin_height;
     sum_wall_p_h += normal[b] / area[b];
@@ -158,11 +159,13 @@ TEST(SettledColumn, WallAndFloorCarryTheWeightAndThePressureSaturatesAsJanssen) 
   for (const double p : pressure) sst += (p - mean) * (p - mean);
   const double r_squared = 1.0 - best_sse / sst;
   const double z0 = radius / (2.0 * best_k * mu_mobilised);
-  std::printf("column: top %.3f m, weight %.3f N, wall %.3f N, floor %.3f N; mu_w,mob %.3f, K %.3f, z0 %.3f m, "
-              "p_inf %.0f Pa, R2 %.3f; mean p_h / p_v %.2f; in the bed (Love) K %.2f, sum p_h wall %.0f / bed %.0f Pa, "
-              "sum p_v equilibrium %.0f / bed %.0f Pa\n",
-              top, weight, -wall.z(), -floor.z(), mu_mobilised, best_k, z0, p_janssen, r_squared, k_sum / k_count,
-              love_k, sum_wall_p_h, sum_love_h, sum_p_v, sum_love_v);
+  std::printf(
+      "column: top %.3f m, weight %.3f N, wall %.3f N, floor %.3f N; mu_w,mob %.3f, K %.3f, z0 %.3f m, "
+      "p_inf %.0f Pa, R2 %.3f; mean p_h / p_v %.2f; in the bed (Love) K %.2f, sum p_h wall %.0f / bed %.0f "
+      "Pa, "
+      "sum p_v equilibrium %.0f / bed %.0f Pa\n",
+      top, weight, -wall.z(), -floor.z(), mu_mobilised, best_k, z0, p_janssen, r_squared, k_sum / k_count,
+      love_k, sum_wall_p_h, sum_love_h, sum_p_v, sum_love_v);
   EXPECT_GT(mu_mobilised, 0.1);  // the wall friction is mobilised upwards on the beans
   EXPECT_GT(r_squared, 0.5);     // Janssen's curve explains most of the scatter of the profile
   EXPECT_LT(z0, top);            // and the pressure saturates within the column

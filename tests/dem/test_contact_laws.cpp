@@ -161,7 +161,8 @@ double rolling_stop_distance(RollingResistanceModel model, double mu_r, double v
 TEST(RollingResistance, TypeAStopsWhereMuRPredicts) {
   const double mu_r = 0.043, v0 = 0.5, g = 9.81;
   const double expected = 0.7 * v0 * v0 / (mu_r * g);
-  EXPECT_NEAR(rolling_stop_distance(RollingResistanceModel::constant_torque, mu_r, v0), expected, 0.05 * expected);
+  EXPECT_NEAR(rolling_stop_distance(RollingResistanceModel::constant_torque, mu_r, v0), expected,
+              0.05 * expected);
 }
 
 TEST(RollingResistance, TypeCStopsWhereMuRPredicts) {
@@ -187,7 +188,9 @@ TEST(EnergyConservation, UndampedSphereBounces100TimesWithin0p1Percent) {
   const int s = sim.add_shape(make_sphere_shape(2 * r, bean_density, m));
   sim.add_body(s, Vec3(0, 0, r + h));
   const double drop_energy = sim.body_mass(0) * 9.81 * h;
-  auto energy = [&] { return sim.kinetic_energy_J() + sim.body_mass(0) * 9.81 * (sim.body_position(0).z() - r); };
+  auto energy = [&] {
+    return sim.kinetic_energy_J() + sim.body_mass(0) * 9.81 * (sim.body_position(0).z() - r);
+  };
   int bounces = 0;
   bool in_contact = false;
   double worst = 0.0;
@@ -216,8 +219,8 @@ TEST(MomentumConservation, CloudOfCollidingBeansKeepsLinearAndAngularMomentum) {
       for (int l = -1; l <= 1; ++l, ++k) {
         const Vec3 x(0.018 * i, 0.018 * j, 0.018 * l);
         const Vec3 v = -0.5 * x / 0.018 + Vec3(0.01 * (k % 3), 0.0, 0.02);
-        sim.add_body(k % 2 ? sphere : clump, x, Quat(Eigen::AngleAxisd(0.3 * k, Vec3(1, 2, 3).normalized())), v,
-                     Vec3(5.0 * (k % 5), -3.0, 2.0));
+        sim.add_body(k % 2 ? sphere : clump, x, Quat(Eigen::AngleAxisd(0.3 * k, Vec3(1, 2, 3).normalized())),
+                     v, Vec3(5.0 * (k % 5), -3.0, 2.0));
       }
     }
   }

@@ -71,8 +71,8 @@ TEST(TriangleMeshWall, FlatMeshPushesLikeAPlaneOnFacesEdgesAndVertices) {
   ASSERT_GT(plane.z(), 0.0);
   // The 4 x 4 grid on an 80 mm square has vertices every 20 mm; its diagonals run from (i, j) to
   // (i + 1, j + 1). Face interior, a grid edge, a diagonal edge, a vertex shared by six triangles.
-  for (const Vec3& where : {Vec3(0.005, 0.013, 0), Vec3(0.0, 0.007, 0), Vec3(0.01, 0.01, 0), Vec3(0.0, 0.0, 0),
-                           Vec3(0.02, 0.0, 0)}) {
+  for (const Vec3& where : {Vec3(0.005, 0.013, 0), Vec3(0.0, 0.007, 0), Vec3(0.01, 0.01, 0),
+                            Vec3(0.0, 0.0, 0), Vec3(0.02, 0.0, 0)}) {
     const Vec3 f = resting_force(where, overlap, true);
     EXPECT_NEAR(f.z(), plane.z(), 1e-9 * plane.z()) << "at " << where.transpose();
     EXPECT_NEAR(f.x(), 0.0, 1e-9 * plane.z());
@@ -128,7 +128,7 @@ TEST(TriangleMeshWall, CurvedBarrelFacetsGiveOneContactAndCornersTwo) {
   for (std::size_t b = 0; b < 2; ++b) {
     const Vec3 f = sim.body_force(b);
     const Vec3 radial = Vec3(sim.body_position(b).x(), sim.body_position(b).y(), 0).normalized();
-    EXPECT_LT(f.dot(radial), 0.0);                 // pushed towards the axis
+    EXPECT_LT(f.dot(radial), 0.0);  // pushed towards the axis
     EXPECT_LT(f.cross(radial).norm(), 1e-6 * f.norm());
   }
   // In a 90 degree corner of two mesh faces the sphere touches both.
@@ -138,11 +138,12 @@ TEST(TriangleMeshWall, CurvedBarrelFacetsGiveOneContactAndCornersTwo) {
   corner.set_interaction(mc, mc, {0.5, 0.3, 0.0});
   corner.set_interaction(mc, wc, {0.5, 0.3, 0.0});
   SurfaceTriangulation l;
-  l.vertices = {Vec3(0, -0.05, 0), Vec3(0.05, -0.05, 0), Vec3(0.05, 0.05, 0), Vec3(0, 0.05, 0),
-                Vec3(0, -0.05, 0.05), Vec3(0, 0.05, 0.05)};
+  l.vertices = {Vec3(0, -0.05, 0), Vec3(0.05, -0.05, 0), Vec3(0.05, 0.05, 0),
+                Vec3(0, 0.05, 0),  Vec3(0, -0.05, 0.05), Vec3(0, 0.05, 0.05)};
   l.triangles = {{0, 1, 2}, {0, 2, 3}, {0, 3, 5}, {0, 5, 4}};  // floor (+z) and wall (+x)
   corner.add_wall(TriangleMeshWall("corner", l, wc));
-  corner.add_body(corner.add_shape(make_sphere_shape(2 * r, 1200.0, mc)), Vec3(r - overlap, 0.0, r - overlap));
+  corner.add_body(corner.add_shape(make_sphere_shape(2 * r, 1200.0, mc)),
+                  Vec3(r - overlap, 0.0, r - overlap));
   corner.step();
   EXPECT_EQ(corner.neighbor_statistics().wall_contacts, 2u);
   const Vec3 f = corner.body_force(0);

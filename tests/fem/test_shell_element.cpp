@@ -56,8 +56,8 @@ void make_cylinder(double radius, double length, unsigned int n_theta, unsigned 
     }
   tria.create_triangulation(vertices, cells, dealii::SubCellData());
   tria.set_all_manifold_ids(0);
-  tria.set_manifold(0, dealii::CylindricalManifold<2, 3>(dealii::Tensor<1, 3>({0.0, 0.0, 1.0}),
-                                                         dealii::Point<3>()));
+  tria.set_manifold(
+      0, dealii::CylindricalManifold<2, 3>(dealii::Tensor<1, 3>({0.0, 0.0, 1.0}), dealii::Point<3>()));
 }
 
 /// The nodal interpolant of (u(X), theta(X)) at the mapped support points.
@@ -101,9 +101,8 @@ void check_rigid_modes(unsigned int degree) {
   std::vector<dealii::Vector<double>> modes;
   for (unsigned int a = 0; a < 3; ++a) {
     // Translation along e_a.
-    modes.push_back(interpolate(shell, [a](const dealii::Point<3>&, unsigned int c) {
-      return c == a ? 1.0 : 0.0;
-    }));
+    modes.push_back(
+        interpolate(shell, [a](const dealii::Point<3>&, unsigned int c) { return c == a ? 1.0 : 0.0; }));
     // Rotation about e_a: u = w x X, theta = w (X in metres, so u ~ 0.1 theta).
     modes.push_back(interpolate(shell, [a](const dealii::Point<3>& x, unsigned int c) {
       dealii::Tensor<1, 3> w;
@@ -119,11 +118,9 @@ void check_rigid_modes(unsigned int degree) {
   }
   // A non-rigid field: uniform radial expansion u = (x, y, 0), theta = 0.
   const dealii::Vector<double> expansion =
-      interpolate(shell, [](const dealii::Point<3>& x, unsigned int c) {
-        return c < 2 ? x[c] : 0.0;
-      });
-  const double rayleigh = 2.0 * shell.energy(expansion) /
-                          (shell.stiffness_matrix().frobenius_norm() * expansion.norm_sqr());
+      interpolate(shell, [](const dealii::Point<3>& x, unsigned int c) { return c < 2 ? x[c] : 0.0; });
+  const double rayleigh =
+      2.0 * shell.energy(expansion) / (shell.stiffness_matrix().frobenius_norm() * expansion.norm_sqr());
   std::printf("p = %u, radial expansion: r^T K r / (||K|| ||r||^2) = %.3e\n", degree, rayleigh);
   EXPECT_GT(rayleigh, 1e-6);
 
@@ -209,9 +206,10 @@ void check_long_cylinder(unsigned int degree, unsigned int n_theta, unsigned int
   }
   EXPECT_GT(checked, 0u);
   EXPECT_LT(worst_axial, 0.01);
-  std::printf("  middle half (%u points): max |hoop / (pR/t) - 1| = %.2e, max |w / (pR^2/Et) - 1| = "
-              "%.2e, max |sigma_z| / (pR/t) = %.2e\n",
-              checked, worst_hoop, worst_w, worst_axial);
+  std::printf(
+      "  middle half (%u points): max |hoop / (pR/t) - 1| = %.2e, max |w / (pR^2/Et) - 1| = "
+      "%.2e, max |sigma_z| / (pR/t) = %.2e\n",
+      checked, worst_hoop, worst_w, worst_axial);
 }
 
 TEST(ReissnerMindlinShell, LongCylinderUnderInternalPressureGivesTheMembraneSolution) {

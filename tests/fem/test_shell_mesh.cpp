@@ -61,8 +61,7 @@ TEST(ShellMidsurface, ClosedFormsOfTheReferenceSilo) {
       (m.barrel_radius_m - g.orifice_radius_m()) * std::sin(alpha) - m.crease_z_m * std::cos(alpha);
   EXPECT_NEAR(distance_to_cone, 0.0015, 1e-15);
   // With equal thicknesses it is (t/2)(1 - sin a)/cos a below the inner transition.
-  EXPECT_NEAR(g.transition_z_m() - m.crease_z_m,
-              0.0015 * (1.0 - std::sin(alpha)) / std::cos(alpha), 1e-15);
+  EXPECT_NEAR(g.transition_z_m() - m.crease_z_m, 0.0015 * (1.0 - std::sin(alpha)) / std::cos(alpha), 1e-15);
   EXPECT_DOUBLE_EQ(m.top_z_m, g.top_z_m());
 }
 
@@ -83,8 +82,7 @@ TEST(ShellMesh, RejectsANonEmptyTriangulationAndTooFewCells) {
   coarse.circumferential_cells = 3;
   EXPECT_THROW(silo::fem::make_shell_midsurface(g, coarse, tria), std::invalid_argument);
   silo::fem::make_shell_midsurface(g, ShellMeshResolution{}, tria);
-  EXPECT_THROW(silo::fem::make_shell_midsurface(g, ShellMeshResolution{}, tria),
-               std::invalid_argument);
+  EXPECT_THROW(silo::fem::make_shell_midsurface(g, ShellMeshResolution{}, tria), std::invalid_argument);
 }
 
 TEST(ShellMesh, DefaultCellsAreNearSquare) {
@@ -117,8 +115,7 @@ TEST(ShellMesh, AreaConvergesToTheClosedForm) {
     resolution.barrel_meridional_cells = 2;
     resolution.hopper_meridional_cells = 1;
     std::vector<double> errors;
-    std::printf("orifice %.0f mm, MappingQ(3): refinements, relative area error, rate\n",
-                orifice * 1e3);
+    std::printf("orifice %.0f mm, MappingQ(3): refinements, relative area error, rate\n", orifice * 1e3);
     for (unsigned int r = 0; r <= 3; ++r) {
       resolution.global_refinements = r;
       const double error = std::abs(midsurface_area(g, resolution, 3) - exact) / exact;
@@ -165,9 +162,8 @@ TEST(ShellMesh, VerticesLieOnTheExactSurfacesAfterRefinement) {
     }
     // The cell centre from the manifold, too.
     const dealii::Point<3> c = cell->center(/*respect_manifold=*/true);
-    const double r_exact = silo::fem::region_of(cell) == WallRegion::barrel
-                               ? m.barrel_radius_m
-                               : m.hopper_radius_at(c[2]);
+    const double r_exact =
+        silo::fem::region_of(cell) == WallRegion::barrel ? m.barrel_radius_m : m.hopper_radius_at(c[2]);
     EXPECT_NEAR(radial(c), r_exact, tol);
   }
   EXPECT_EQ(checked, 4u * tria.n_active_cells());
@@ -187,8 +183,7 @@ TEST(ConicalManifold, ChartRoundTripAndGradient) {
     dealii::Point<2> minus = chart;
     plus[j] += h;
     minus[j] -= h;
-    const dealii::Tensor<1, 3> difference =
-        (cone.push_forward(plus) - cone.push_forward(minus)) / (2.0 * h);
+    const dealii::Tensor<1, 3> difference = (cone.push_forward(plus) - cone.push_forward(minus)) / (2.0 * h);
     for (unsigned int i = 0; i < 3; ++i) EXPECT_NEAR(gradient[i][j], difference[i], 1e-8);
   }
   // A new point across the phi = +-pi cut stays on the cone, on the short arc.

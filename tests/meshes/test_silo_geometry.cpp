@@ -190,13 +190,12 @@ TEST(WallIdentity, ThetaRangeAndTheTransitionRing) {
 
 TEST(WallIdentity, InwardNormalIsTheSurfaceNormalTowardsTheAxis) {
   const SiloGeometry g;
-  for (const WallLocation location : {WallLocation{WallRegion::hopper, 0.03, 40.0},
-                                      WallLocation{WallRegion::barrel, 0.3, 200.0}}) {
+  for (const WallLocation location :
+       {WallLocation{WallRegion::hopper, 0.03, 40.0}, WallLocation{WallRegion::barrel, 0.3, 200.0}}) {
     // Tangents by finite differences of wall_point along the meridian (z) and the circumference.
     const double h = 1e-6;
     auto at = [&](double dz, double dtheta) {
-      return silo::geometry::wall_point(
-          g, {location.region, location.z_m + dz, location.theta_deg + dtheta});
+      return silo::geometry::wall_point(g, {location.region, location.z_m + dz, location.theta_deg + dtheta});
     };
     const Eigen::Vector3d meridian = (at(h, 0) - at(-h, 0)).normalized();
     const Eigen::Vector3d circumference = (at(0, 1e-4) - at(0, -1e-4)).normalized();
@@ -278,10 +277,14 @@ TEST(Sensors, ContainsAtThePatchEdges) {
   auto hopper = [&](double z, double theta) {
     return silo::geometry::wall_point(g, {WallRegion::hopper, z, theta});
   };
-  EXPECT_TRUE(silo::geometry::sensor_contains(g, a, hopper(a.z_center_m + (half - eps) * std::sin(alpha), 0)));
-  EXPECT_FALSE(silo::geometry::sensor_contains(g, a, hopper(a.z_center_m + (half + eps) * std::sin(alpha), 0)));
-  EXPECT_TRUE(silo::geometry::sensor_contains(g, a, hopper(a.z_center_m - (half - eps) * std::sin(alpha), 0)));
-  EXPECT_FALSE(silo::geometry::sensor_contains(g, a, hopper(a.z_center_m - (half + eps) * std::sin(alpha), 0)));
+  EXPECT_TRUE(
+      silo::geometry::sensor_contains(g, a, hopper(a.z_center_m + (half - eps) * std::sin(alpha), 0)));
+  EXPECT_FALSE(
+      silo::geometry::sensor_contains(g, a, hopper(a.z_center_m + (half + eps) * std::sin(alpha), 0)));
+  EXPECT_TRUE(
+      silo::geometry::sensor_contains(g, a, hopper(a.z_center_m - (half - eps) * std::sin(alpha), 0)));
+  EXPECT_FALSE(
+      silo::geometry::sensor_contains(g, a, hopper(a.z_center_m - (half + eps) * std::sin(alpha), 0)));
   // Circumferentially at the local radius of the cone (not the barrel radius).
   const double r_a = g.inner_radius_at(a.z_center_m);
   EXPECT_TRUE(silo::geometry::sensor_contains(g, a, hopper(a.z_center_m, (half - eps) / r_a * 180.0 / pi)));

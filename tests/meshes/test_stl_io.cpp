@@ -105,7 +105,8 @@ TEST_F(StlFiles, BinaryLayoutIsFloat32LittleEndianWithUnitNormals) {
   EXPECT_EQ(bytes[80] | bytes[81] << 8 | bytes[82] << 16 | bytes[83] << 24, 2);
   auto float_at = [&](std::size_t offset) {
     const std::uint32_t bits = std::uint32_t{bytes[offset]} | std::uint32_t{bytes[offset + 1]} << 8 |
-                               std::uint32_t{bytes[offset + 2]} << 16 | std::uint32_t{bytes[offset + 3]} << 24;
+                               std::uint32_t{bytes[offset + 2]} << 16 |
+                               std::uint32_t{bytes[offset + 3]} << 24;
     float value = 0;
     std::memcpy(&value, &bits, 4);
     return value;
@@ -166,7 +167,8 @@ TEST_F(StlFiles, AsciiFileIsReadMergedAndKeepsItsOrientation) {
   EXPECT_EQ(s.vertices.size(), 4u);
   double area = 0.0;
   for (const auto& t : s.triangles) {
-    const Eigen::Vector3d n = (s.vertices[t[1]] - s.vertices[t[0]]).cross(s.vertices[t[2]] - s.vertices[t[0]]);
+    const Eigen::Vector3d n =
+        (s.vertices[t[1]] - s.vertices[t[0]]).cross(s.vertices[t[2]] - s.vertices[t[0]]);
     EXPECT_GT(n.z(), 0.0) << "orientation not kept";
     area += 0.5 * n.norm();
   }
@@ -183,7 +185,8 @@ TEST_F(StlFiles, MergeToleranceAcrossHashCells) {
   const std::string text =
       "solid pair\n"
       "facet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\n"
-      "facet normal 0 0 1\nouter loop\nvertex -3e-10 1e-10 0\nvertex 0 -1 0\nvertex 1 0 0\nendloop\nendfacet\n"
+      "facet normal 0 0 1\nouter loop\nvertex -3e-10 1e-10 0\nvertex 0 -1 0\nvertex 1 0 "
+      "0\nendloop\nendfacet\n"
       "endsolid pair\n";
   const std::string file = write_text("pair.stl", text);
   EXPECT_EQ(silo::dem::read_stl(file).vertices.size(), 4u);
@@ -218,7 +221,8 @@ void expect_error_mentions(const std::string& file, const std::string& where) {
 TEST_F(StlFiles, MalformedAsciiNamesFileAndLine) {
   const std::string head = "solid bad\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\n";
   // Line 5: a vertex with two coordinates.
-  std::string file = write_text("short_vertex.stl", head + "vertex 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n");
+  std::string file =
+      write_text("short_vertex.stl", head + "vertex 1 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid\n");
   expect_error_mentions(file, file + ":5:");
   // Line 6: a coordinate that is not a number.
   file = write_text("bad_number.stl", head + "vertex 1 0 0\nvertex 0 1x 0\nendloop\nendfacet\nendsolid\n");
@@ -261,8 +265,10 @@ TEST(ReferenceMeshes, CommittedFilesMatchTheGenerator) {
     SiloGeometry g;
     g.orifice_diameter_m = 1e-3 * d_mm;
     const std::string file = std::string(SILO_REFERENCE_MESH_DIR) + "/silo_d" + std::to_string(d_mm) + ".stl";
-    ASSERT_TRUE(fs::exists(file)) << file << " missing: run build/meshes/generate_reference_meshes meshes/reference";
-    expect_same_surface(silo::geometry::generate_wall_mesh(g, {64, 0.0}), silo::dem::read_stl(file), g.top_z_m());
+    ASSERT_TRUE(fs::exists(file)) << file
+                                  << " missing: run build/meshes/generate_reference_meshes meshes/reference";
+    expect_same_surface(silo::geometry::generate_wall_mesh(g, {64, 0.0}), silo::dem::read_stl(file),
+                        g.top_z_m());
   }
 }
 

@@ -157,8 +157,7 @@ TEST(WallMesh, NormalsPointIntoTheSilo) {
       const Eigen::Vector3d c = centroid(m, t);
       ASSERT_LT(n.dot(Eigen::Vector3d(c.x(), c.y(), 0.0)), 0.0) << "triangle " << t << " faces outwards";
       // Within the polygon's facet tilt (half a segment) of the smooth wall's inward normal.
-      const Eigen::Vector3d smooth =
-          silo::geometry::inward_normal(g, silo::geometry::locate_on_wall(g, c));
+      const Eigen::Vector3d smooth = silo::geometry::inward_normal(g, silo::geometry::locate_on_wall(g, c));
       EXPECT_GT(n.dot(smooth), std::cos(pi / N) - 1e-12) << "triangle " << t;
       if (m.region[t] == static_cast<int>(WallRegion::hopper)) {
         EXPECT_GT(n.z(), 0.0);
@@ -264,7 +263,8 @@ TEST(WallMesh, MaxMeridionalEdgeIsHonoured) {
   const SurfaceTriangulation m = silo::geometry::generate_wall_mesh(g, {N, max_edge});
   // Ring k holds vertices k N .. k N + N - 1: meridional edges join vertex v and v + N.
   const std::size_t rings = m.vertices.size() / N;
-  EXPECT_GE(rings - 1, static_cast<std::size_t>(std::ceil((g.barrel_height_m + g.hopper_slant_length_m()) / max_edge)));
+  EXPECT_GE(rings - 1,
+            static_cast<std::size_t>(std::ceil((g.barrel_height_m + g.hopper_slant_length_m()) / max_edge)));
   for (std::size_t v = 0; v + N < m.vertices.size(); ++v) {
     EXPECT_LE((m.vertices[v + N] - m.vertices[v]).norm(), max_edge * (1 + 1e-12)) << v;
   }

@@ -25,7 +25,7 @@ class InputError : public std::runtime_error {
 public:
   InputError(std::string file, unsigned int line, std::string entry, const std::string& message);
   const std::string& file() const { return file_; }
-  unsigned int line() const { return line_; }    ///< 1-based; 0 when the problem has no line
+  unsigned int line() const { return line_; }          ///< 1-based; 0 when the problem has no line
   const std::string& entry() const { return entry_; }  ///< "Subsection/Entry name" or ""
 
 private:
@@ -34,91 +34,91 @@ private:
   std::string entry_;
 };
 
-struct RunParameters {            // subsection Run
-  unsigned int seed = 1;          // Seed
-  unsigned int threads = 0;       // Threads (0: OpenMP default)
+struct RunParameters {                // subsection Run
+  unsigned int seed = 1;              // Seed
+  unsigned int threads = 0;           // Threads (0: OpenMP default)
   double progress_interval_s = 10.0;  // Progress interval (wall-clock seconds between progress lines)
 };
 
-struct GeometryParameters {       // subsection Geometry
+struct GeometryParameters {                // subsection Geometry
   double barrel_inner_diameter_m = 0.150;  // Barrel inner diameter
   double barrel_height_m = 0.500;          // Barrel height
   double hopper_angle_deg = 55.0;          // Hopper angle, as written in the deck (deg, in (0, 90))
   std::string hopper_angle_convention = "to horizontal";  // Hopper angle convention:
-                                           // "to horizontal" | "half-angle from vertical".
-                                           // hopper_angle_deg is NOT converted: the angle to the
-                                           // horizontal is 90 - hopper_angle_deg when the
-                                           // convention is "half-angle from vertical".
-  double orifice_diameter_m = 0.040;       // Orifice diameter
-  double barrel_wall_thickness_m = 0.003;  // Barrel wall thickness
-  double hopper_wall_thickness_m = 0.003;  // Hopper wall thickness
-  std::string wall_mesh = "generated";     // Wall mesh: "generated" or a path to an STL file.
-                                           // A relative path in a deck file is taken from the
-                                           // deck's folder (from the working directory for
-                                           // parse_case_text); the field holds the resolved path,
-                                           // checked to exist (as_parsed keeps what was written).
-  double wall_mesh_length_unit_m = 1.0;    // Wall mesh length unit (0.001 for an STL in mm)
+                                                          // "to horizontal" | "half-angle from vertical".
+                                                          // hopper_angle_deg is NOT converted: the angle to
+                                                          // the horizontal is 90 - hopper_angle_deg when the
+                                                          // convention is "half-angle from vertical".
+  double orifice_diameter_m = 0.040;           // Orifice diameter
+  double barrel_wall_thickness_m = 0.003;      // Barrel wall thickness
+  double hopper_wall_thickness_m = 0.003;      // Hopper wall thickness
+  std::string wall_mesh = "generated";         // Wall mesh: "generated" or a path to an STL file.
+                                               // A relative path in a deck file is taken from the
+                                               // deck's folder (from the working directory for
+                                               // parse_case_text); the field holds the resolved path,
+                                               // checked to exist (as_parsed keeps what was written).
+  double wall_mesh_length_unit_m = 1.0;        // Wall mesh length unit (0.001 for an STL in mm)
   unsigned int circumferential_segments = 64;  // Circumferential segments of the generated mesh
 };
 
-struct BeanParameters {           // subsection Bean
-  double moisture_content_pct = 12.0;  // Moisture content (wet basis, informational)
-  std::string shape = "sphere";        // Shape: "sphere" | "clump" (three-sphere bean)
-  double diameter_m = 7.88e-3;         // Diameter (sphere: d_mean = (L W T)^(1/3)); must be
-                                       // below the orifice diameter (clump: Length must be)
-  double length_m = 8.20e-3;           // Length (clump)
-  double width_m = 7.52e-3;            // Width (clump)
-  double thickness_m = 7.93e-3;        // Thickness (clump); Length >= Width, Length >= Thickness
-  double density_kg_m3 = 1200.0;       // Density (not measured by the study: assumed)
-  double youngs_modulus_Pa = 2.9329e9; // Young's modulus (measured)
-  double poisson_ratio = 0.138;        // Poisson's ratio, in (-1, 0.5)
+struct BeanParameters {                 // subsection Bean
+  double moisture_content_pct = 12.0;   // Moisture content (wet basis, informational)
+  std::string shape = "sphere";         // Shape: "sphere" | "clump" (three-sphere bean)
+  double diameter_m = 7.88e-3;          // Diameter (sphere: d_mean = (L W T)^(1/3)); must be
+                                        // below the orifice diameter (clump: Length must be)
+  double length_m = 8.20e-3;            // Length (clump)
+  double width_m = 7.52e-3;             // Width (clump)
+  double thickness_m = 7.93e-3;         // Thickness (clump); Length >= Width, Length >= Thickness
+  double density_kg_m3 = 1200.0;        // Density (not measured by the study: assumed)
+  double youngs_modulus_Pa = 2.9329e9;  // Young's modulus (measured)
+  double poisson_ratio = 0.138;         // Poisson's ratio, in (-1, 0.5)
 };
 
-struct WallMaterialParameters {   // subsection Wall material
-  double density_kg_m3 = 1190.0;       // Density (PMMA)
-  double youngs_modulus_Pa = 3.3e9;    // Young's modulus
-  double poisson_ratio = 0.37;         // Poisson's ratio, in (-1, 0.5)
+struct WallMaterialParameters {      // subsection Wall material
+  double density_kg_m3 = 1190.0;     // Density (PMMA)
+  double youngs_modulus_Pa = 3.3e9;  // Young's modulus
+  double poisson_ratio = 0.37;       // Poisson's ratio, in (-1, 0.5)
 };
 
 // Both subsections default to these generic values; the reference deck sets the measured
 // particle-wall ones (12 %: 0.367, 0.267, 0.043) and the study's choices for particle-particle.
-struct InteractionParameters {    // subsections Particle-particle and Particle-wall
-  double restitution = 0.5;            // Restitution, in (0, 1]
-  double friction = 0.3;               // Friction (Coulomb sliding coefficient)
-  double rolling_friction = 0.05;      // Rolling friction (mu_r, dimensionless)
+struct InteractionParameters {     // subsections Particle-particle and Particle-wall
+  double restitution = 0.5;        // Restitution, in (0, 1]
+  double friction = 0.3;           // Friction (Coulomb sliding coefficient)
+  double rolling_friction = 0.05;  // Rolling friction (mu_r, dimensionless)
 };
 
-struct ContactModelParameters {   // subsection Contact model
+struct ContactModelParameters {                         // subsection Contact model
   std::string normal_tangential_law = "hertz-mindlin";  // Normal-tangential law
-  std::string rolling_resistance = "type A";  // Rolling resistance: "none" | "type A" | "type C"
-  double rolling_damping_ratio = 0.3;         // Rolling damping ratio (type C only), in [0, 1]
+  std::string rolling_resistance = "type A";            // Rolling resistance: "none" | "type A" | "type C"
+  double rolling_damping_ratio = 0.3;                   // Rolling damping ratio (type C only), in [0, 1]
 };
 
-struct IntegrationParameters {    // subsection Integration
-  double time_step_s = 2e-5;           // Time step
+struct IntegrationParameters {             // subsection Integration
+  double time_step_s = 2e-5;               // Time step
   double reduced_youngs_modulus_Pa = 5e7;  // Reduced Young's modulus (0: use the measured one;
                                            // otherwise at most Bean/Young's modulus)
-  double gravity_m_s2 = 9.81;          // Gravity
-  double skin_fraction = 0.4;          // Verlet skin, as a fraction of the largest sphere diameter
-                                       // (> 0)
+  double gravity_m_s2 = 9.81;              // Gravity
+  double skin_fraction = 0.4;              // Verlet skin, as a fraction of the largest sphere diameter
+                                           // (> 0)
 };
 
-struct ProcedureParameters {      // subsection Procedure
-  double fill_mass_kg = 7.0;           // Fill mass (used when Fill count is 0; then > 0)
-  unsigned int fill_count = 0;         // Fill count (beans; 0: fill to Fill mass)
-  double insertion_rate_per_s = 4000;  // Insertion rate (beans per second)
+struct ProcedureParameters {              // subsection Procedure
+  double fill_mass_kg = 7.0;              // Fill mass (used when Fill count is 0; then > 0)
+  unsigned int fill_count = 0;            // Fill count (beans; 0: fill to Fill mass)
+  double insertion_rate_per_s = 4000;     // Insertion rate (beans per second)
   double settle_kinetic_energy_J = 1e-7;  // Settled kinetic energy (mean per bean)
-  double max_settle_time_s = 5.0;      // Maximum settle time after the last insertion
-  double rest_time_s = 0.1;            // Rest time (after settling, before opening)
-  std::string gate = "slide";          // Gate: "slide" | "vanish"
-  double gate_speed_m_s = 0.5;         // Gate speed (slide)
-  double max_discharge_time_s = 60.0;  // Maximum discharge time
-  double jam_time_s = 2.0;             // Jam time: no bean discharged for this long = jammed
-  double empty_fraction = 0.0;         // Empty fraction: stop once at most this share remains,
-                                       // in [0, 1)
+  double max_settle_time_s = 5.0;         // Maximum settle time after the last insertion
+  double rest_time_s = 0.1;               // Rest time (after settling, before opening)
+  std::string gate = "slide";             // Gate: "slide" | "vanish"
+  double gate_speed_m_s = 0.5;            // Gate speed (slide)
+  double max_discharge_time_s = 60.0;     // Maximum discharge time
+  double jam_time_s = 2.0;                // Jam time: no bean discharged for this long = jammed
+  double empty_fraction = 0.0;            // Empty fraction: stop once at most this share remains,
+                                          // in [0, 1)
 };
 
-struct OutputParameters {         // subsection Output
+struct OutputParameters {              // subsection Output
   double snapshot_interval_s = 0.1;    // Snapshot interval (0: no particle snapshots)
   double load_cell_interval_s = 0.01;  // Load cell interval (sampling of the discharged mass; > 0)
 };

@@ -23,9 +23,9 @@
 
 namespace silo::app {
 
-struct ParticleSnapshot {            // one sphere per entry; a clump contributes all its spheres
+struct ParticleSnapshot {  // one sphere per entry; a clump contributes all its spheres
   double time_s = 0;
-  std::vector<std::array<double, 3>> position_m;    // sphere centres
+  std::vector<std::array<double, 3>> position_m;  // sphere centres
   std::vector<double> radius_m;
   std::vector<std::array<double, 3>> velocity_m_s;  // velocity of the sphere centre
   std::vector<std::uint64_t> body_id;               // global id of the body (clump) it belongs to

@@ -19,11 +19,11 @@ struct InsertionRegion {
 
 struct RainInsertionSettings {
   InsertionRegion region;
-  double rate_per_s = 1000.0;       ///< bodies per second of simulated time
-  std::uint64_t target_count = 0;   ///< stop after this many bodies (0: use the mass)
-  double target_mass_kg = 0.0;      ///< stop once this mass has been inserted
+  double rate_per_s = 1000.0;      ///< bodies per second of simulated time
+  std::uint64_t target_count = 0;  ///< stop after this many bodies (0: use the mass)
+  double target_mass_kg = 0.0;     ///< stop once this mass has been inserted
   Vec3 initial_velocity_m_s = Vec3(0.0, 0.0, -1.0);
-  int attempts_per_body = 40;       ///< placement attempts per body and step before waiting
+  int attempts_per_body = 40;  ///< placement attempts per body and step before waiting
   std::uint64_t seed = 1;
   bool random_orientation = true;
 };

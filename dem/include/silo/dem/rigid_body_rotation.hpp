@@ -13,8 +13,7 @@ namespace silo::dem {
 
 /// Rotates the body (orientation q: body -> world) and its body-frame angular momentum L_body over
 /// a step h of free motion. `inverse_inertia` holds 1 / I_k of the principal moments.
-inline void free_rotation_dlm(Quat& q, Vec3& angular_momentum_body, const Vec3& inverse_inertia,
-                              double h) {
+inline void free_rotation_dlm(Quat& q, Vec3& angular_momentum_body, const Vec3& inverse_inertia, double h) {
   auto rotate_about = [&](int axis, double tau) {
     const double angle = angular_momentum_body[axis] * inverse_inertia[axis] * tau;
     if (angle == 0.0) return;

@@ -9,7 +9,7 @@
 namespace silo::dem {
 
 struct ClumpSphere {
-  Vec3 centre_m;    ///< in the frame the clump was described in
+  Vec3 centre_m;  ///< in the frame the clump was described in
   double radius_m;
 };
 
@@ -38,7 +38,7 @@ MassProperties union_mass_properties(const std::vector<ClumpSphere>& spheres, do
 struct BodyShape {
   std::string name;
   int material = 0;
-  std::vector<ClumpSphere> spheres;   ///< centres relative to the centre of mass, principal frame
+  std::vector<ClumpSphere> spheres;  ///< centres relative to the centre of mass, principal frame
   double mass_kg = 0.0;
   double volume_m3 = 0.0;
   Vec3 principal_inertia_kg_m2 = Vec3::Zero();
@@ -55,13 +55,13 @@ BodyShape make_sphere_shape(double diameter_m, double density_kg_m3, int materia
                             const std::string& name = "sphere");
 
 /// A rigid clump: mass properties from `union_mass_properties`, then moved to the principal frame.
-BodyShape make_clump_shape(const std::vector<ClumpSphere>& spheres, double density_kg_m3,
-                           int material, const std::string& name = "clump");
+BodyShape make_clump_shape(const std::vector<ClumpSphere>& spheres, double density_kg_m3, int material,
+                           const std::string& name = "clump");
 
 /// The three-sphere bean (the reference study's model for 60 % moisture): three equal spheres on
 /// the long axis, of diameter sqrt(W T) (the bean's mean cross-section), the end spheres touching
 /// the bean's length L: centres at 0 and +-(L - sqrt(W T)) / 2. Requires L >= sqrt(W T).
-BodyShape make_three_sphere_bean(double length_m, double width_m, double thickness_m,
-                                 double density_kg_m3, int material);
+BodyShape make_three_sphere_bean(double length_m, double width_m, double thickness_m, double density_kg_m3,
+                                 int material);
 
 }  // namespace silo::dem

@@ -25,26 +25,26 @@ struct SiloDischargeSettings {
   double rest_time_s = 0.1;
   GateOpening gate = GateOpening::slide;
   double gate_speed_m_s = 0.5;
-  double gate_travel_m = 0.1;       ///< the sliding gate is removed after this travel
-  double removal_z_m = -0.1;        ///< bodies below this height have left the rig
+  double gate_travel_m = 0.1;  ///< the sliding gate is removed after this travel
+  double removal_z_m = -0.1;   ///< bodies below this height have left the rig
   double max_discharge_time_s = 60.0;
-  double jam_time_s = 2.0;          ///< no body through the orifice for this long: jammed
-  double empty_fraction = 0.0;      ///< stop once at most this share of the charge remains
+  double jam_time_s = 2.0;      ///< no body through the orifice for this long: jammed
+  double empty_fraction = 0.0;  ///< stop once at most this share of the charge remains
   double load_cell_interval_s = 0.01;
-  double snapshot_interval_s = 0.0; ///< 0: no snapshots
+  double snapshot_interval_s = 0.0;   ///< 0: no snapshots
   double progress_interval_s = 10.0;  ///< wall-clock seconds between progress reports
 };
 
 struct LoadCellSample {
-  double time_s;       ///< since the gate opened
-  double mass_kg;      ///< discharged mass (bodies whose centre has passed below the orifice plane)
+  double time_s;   ///< since the gate opened
+  double mass_kg;  ///< discharged mass (bodies whose centre has passed below the orifice plane)
 };
 
 struct SiloDischargeResult {
   std::uint64_t bodies_inserted = 0;
   double charge_kg = 0.0;
   double fill_end_s = 0.0, settle_end_s = 0.0, open_time_s = 0.0, end_time_s = 0.0;
-  bool settled = false;          ///< false when the settle phase hit its time limit
+  bool settled = false;  ///< false when the settle phase hit its time limit
   bool jammed = false;
   bool emptied = false;
   double discharged_kg = 0.0;

@@ -34,7 +34,7 @@ struct SimulationSettings {
   Vec3 domain_max_m = Vec3(1.0, 1.0, 1.0);
   NormalTangentialLaw normal_tangential_law = NormalTangentialLaw::hertz_mindlin;
   RollingResistanceModel rolling_resistance = RollingResistanceModel::constant_torque;
-  double rolling_damping_ratio = 0.3;  ///< type C only
+  double rolling_damping_ratio = 0.3;      ///< type C only
   double rayleigh_warning_fraction = 0.2;  ///< warn when dt exceeds this fraction of dt_R
   double rayleigh_refusal_fraction = 1.0;  ///< refuse to run above this fraction
   /// Rebuild the neighbour lists in cell order every this many rebuilds (0: never reorder).
@@ -43,10 +43,10 @@ struct SimulationSettings {
 
 /// Where a wall contact of a sphere sits and what it carries.
 struct WallContactSlot {
-  std::uint32_t element = 0;  ///< global wall element: triangles of all meshes, then planes
-  std::int32_t wall = -1;     ///< mesh index, or -1 - plane index for a plane
+  std::uint32_t element = 0;      ///< global wall element: triangles of all meshes, then planes
+  std::int32_t wall = -1;         ///< mesh index, or -1 - plane index for a plane
   std::uint32_t feature_key = 0;  ///< face: triangle; edge: edge id; vertex: vertex id (per mesh)
-  std::uint8_t feature = 0;   ///< TriangleFeature, or 255 for a plane
+  std::uint8_t feature = 0;       ///< TriangleFeature, or 255 for a plane
   Vec3 normal = Vec3::Zero();
   ContactHistory history;
   Vec3 force_on_wall_N = Vec3::Zero();  ///< this step's force on the wall element
@@ -56,10 +56,10 @@ struct WallContactSlot {
 
 struct NeighborStatistics {
   std::uint64_t rebuilds = 0;
-  std::uint64_t pairs = 0;          ///< sphere pairs in the current Verlet list
+  std::uint64_t pairs = 0;  ///< sphere pairs in the current Verlet list
   std::uint64_t wall_candidates = 0;
-  std::uint64_t contacts = 0;       ///< touching sphere pairs in the last force evaluation
-  std::uint64_t wall_contacts = 0;  ///< wall contacts in the last force evaluation
+  std::uint64_t contacts = 0;               ///< touching sphere pairs in the last force evaluation
+  std::uint64_t wall_contacts = 0;          ///< wall contacts in the last force evaluation
   std::uint64_t dropped_wall_contacts = 0;  ///< beyond the slot capacity (should stay 0)
 };
 
@@ -145,9 +145,7 @@ public:
 
   double translational_kinetic_energy_J() const;
   double rotational_kinetic_energy_J() const;
-  double kinetic_energy_J() const {
-    return translational_kinetic_energy_J() + rotational_kinetic_energy_J();
-  }
+  double kinetic_energy_J() const { return translational_kinetic_energy_J() + rotational_kinetic_energy_J(); }
   /// Gravitational potential energy -m g . x summed over bodies.
   double potential_energy_J() const;
   /// Elastic energy stored in the Hertz normal springs of touching pairs and wall contacts.
@@ -242,7 +240,8 @@ private:
   std::vector<Vec3> sphere_position_, sphere_velocity_;
   std::vector<Vec3> sphere_force_, sphere_torque_;  // about the sphere centre
   std::vector<Vec3> sphere_position_at_build_;
-  std::vector<WallContactSlot> wall_slots_;  // wall contacts of sphere s at [s * K, s * K + count)  // max_wall_contacts_per_sphere per sphere
+  std::vector<WallContactSlot> wall_slots_;  // wall contacts of sphere s at [s * K, s * K + count)  //
+                                             // max_wall_contacts_per_sphere per sphere
   std::vector<std::uint8_t> wall_slot_count_;
   GlobalId next_sphere_id_ = 0;
   double max_sphere_radius_ = 0.0;
@@ -255,8 +254,8 @@ private:
   bool grid_ready_ = false;
   bool history_saved_ = false;
   bool pair_table_ready_ = false;
-  std::vector<std::uint32_t> cell_start_;     // ncells + 1
-  std::vector<std::uint32_t> cell_spheres_;   // sphere indices sorted by cell
+  std::vector<std::uint32_t> cell_start_;    // ncells + 1
+  std::vector<std::uint32_t> cell_spheres_;  // sphere indices sorted by cell
   std::vector<std::uint32_t> sphere_cell_;
   std::uint64_t rebuilds_since_reorder_ = 0;
   double wall_displacement_since_build_ = 0.0;
@@ -286,7 +285,7 @@ private:
   // Wall triangles binned on the same grid, and per-sphere candidate triangles.
   std::vector<std::uint32_t> cell_triangle_start_, cell_triangles_;
   std::vector<std::uint32_t> candidate_start_, candidate_element_;
-  std::vector<std::uint32_t> element_wall_;  // mesh index of each triangle element
+  std::vector<std::uint32_t> element_wall_;      // mesh index of each triangle element
   std::vector<std::uint32_t> element_triangle_;  // triangle index within its mesh
 
   std::vector<WallImpulse> wall_impulse_;

@@ -11,9 +11,9 @@
 namespace silo::dem {
 
 struct SurfaceTriangulation {
-  std::vector<Vec3> vertices;                          ///< m
-  std::vector<std::array<std::uint32_t, 3>> triangles; ///< indices into vertices, counter-clockwise
-                                                       ///< seen from the side the normal points to
+  std::vector<Vec3> vertices;                           ///< m
+  std::vector<std::array<std::uint32_t, 3>> triangles;  ///< indices into vertices, counter-clockwise
+                                                        ///< seen from the side the normal points to
   /// Optional region tag per triangle (e.g. barrel = 0, hopper = 1); empty means untagged.
   std::vector<int> region;
 };

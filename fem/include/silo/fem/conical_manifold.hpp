@@ -9,8 +9,8 @@
 // ring long before the apex.
 #pragma once
 
-#include <deal.II/base/point.h>
 #include <deal.II/base/derivative_form.h>
+#include <deal.II/base/point.h>
 #include <deal.II/grid/manifold.h>
 
 #include <memory>
@@ -34,8 +34,7 @@ public:
   dealii::Point<3> push_forward(const dealii::Point<2>& chart_point) const override;
 
   /// Columns d x / d phi and d x / d z.
-  dealii::DerivativeForm<1, 2, 3> push_forward_gradient(
-      const dealii::Point<2>& chart_point) const override;
+  dealii::DerivativeForm<1, 2, 3> push_forward_gradient(const dealii::Point<2>& chart_point) const override;
 
   /// r(z) = r_0 + (dr/dz) (z - z_0): the cone's radius at height z.
   double radius_at(double z_m) const { return radius_at_z0_m_ + dr_dz_ * (z_m - z0_m_); }

@@ -75,8 +75,8 @@ struct ShellMaterial {
 };
 
 struct ShellParameters {
-  unsigned int degree = 2;         ///< p of FE_Q and MappingQ; QGauss(p + 1)
-  double drilling_factor = 1e-3;   ///< gamma_d: drilling stiffness gamma_d G t
+  unsigned int degree = 2;        ///< p of FE_Q and MappingQ; QGauss(p + 1)
+  double drilling_factor = 1e-3;  ///< gamma_d: drilling stiffness gamma_d G t
   double shear_correction = 5.0 / 6.0;
 };
 

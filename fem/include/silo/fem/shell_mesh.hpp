@@ -29,8 +29,8 @@ namespace silo::fem {
 
 /// The ids the shell mesh carries.
 namespace shell_ids {
-constexpr dealii::types::material_id barrel = 0;  ///< = WallRegion::barrel (also its manifold id)
-constexpr dealii::types::material_id hopper = 1;  ///< = WallRegion::hopper (also its manifold id)
+constexpr dealii::types::material_id barrel = 0;           ///< = WallRegion::barrel (also its manifold id)
+constexpr dealii::types::material_id hopper = 1;           ///< = WallRegion::hopper (also its manifold id)
 constexpr dealii::types::manifold_id crease_manifold = 2;  ///< the lines of the crease ring
 constexpr dealii::types::boundary_id top_rim = 1;          ///< the barrel's top edge, z = top
 constexpr dealii::types::boundary_id orifice_rim = 2;      ///< the hopper's bottom edge, z = 0
@@ -38,17 +38,17 @@ constexpr dealii::types::boundary_id orifice_rim = 2;      ///< the hopper's bot
 
 /// The midsurface's closed-form description (all lengths in metres).
 struct ShellMidsurface {
-  double barrel_radius_m;            ///< R_m = R + t_b / 2
-  double orifice_radius_m;           ///< r_m(0) = r_o + t_h / (2 sin a): hopper midsurface at z = 0
-  double crease_z_m;                 ///< z_c: height of the crease ring, r_m(z_c) = R_m
-  double top_z_m;                    ///< z_t + H: the barrel's top rim
+  double barrel_radius_m;                 ///< R_m = R + t_b / 2
+  double orifice_radius_m;                ///< r_m(0) = r_o + t_h / (2 sin a): hopper midsurface at z = 0
+  double crease_z_m;                      ///< z_c: height of the crease ring, r_m(z_c) = R_m
+  double top_z_m;                         ///< z_t + H: the barrel's top rim
   double hopper_angle_to_horizontal_rad;  ///< a
-  double barrel_thickness_m;         ///< t_b
-  double hopper_thickness_m;         ///< t_h
+  double barrel_thickness_m;              ///< t_b
+  double hopper_thickness_m;              ///< t_h
 
   double hopper_radius_at(double z_m) const;  ///< r_m(z) = r_m(0) + z / tan(a), unclamped
   double barrel_height_m() const { return top_z_m - crease_z_m; }  ///< H_m
-  double hopper_slant_length_m() const;       ///< s_m = z_c / sin(a)
+  double hopper_slant_length_m() const;                            ///< s_m = z_c / sin(a)
   /// 2 pi R_m H_m + pi (R_m + r_m(0)) s_m: the exact midsurface area.
   double area_m2() const;
   double thickness_m(silo::geometry::WallRegion region) const;
@@ -75,8 +75,7 @@ struct MeridionalCells {
   unsigned int barrel;
   unsigned int hopper;
 };
-MeridionalCells meridional_cells(const ShellMidsurface& midsurface,
-                                 const ShellMeshResolution& resolution);
+MeridionalCells meridional_cells(const ShellMidsurface& midsurface, const ShellMeshResolution& resolution);
 
 /// Builds the midsurface mesh into an EMPTY `triangulation` (throws std::invalid_argument if it is
 /// not empty, or for circumferential_cells < 4). The coarse mesh has rings of vertices equally spaced
@@ -85,8 +84,7 @@ MeridionalCells meridional_cells(const ShellMidsurface& midsurface,
 /// (d x / d theta) x (d x / d z) points out of the silo. The manifolds are attached to the
 /// triangulation (it keeps its own copies).
 void make_shell_midsurface(const silo::geometry::SiloGeometry& geometry,
-                           const ShellMeshResolution& resolution,
-                           dealii::Triangulation<2, 3>& triangulation);
+                           const ShellMeshResolution& resolution, dealii::Triangulation<2, 3>& triangulation);
 
 /// The region a cell of the shell mesh belongs to (from its material id).
 silo::geometry::WallRegion region_of(const dealii::Triangulation<2, 3>::cell_iterator& cell);
@@ -112,9 +110,9 @@ silo::geometry::WallLocation locate_on_wall(const silo::geometry::SiloGeometry& 
 
 /// The same for a point of a given cell: the region is the cell's (so a point on the crease ring
 /// seen from a hopper cell is in the hopper).
-silo::geometry::WallLocation locate_on_wall(
-    const silo::geometry::SiloGeometry& geometry,
-    const dealii::Triangulation<2, 3>::cell_iterator& cell, const dealii::Point<3>& point);
+silo::geometry::WallLocation locate_on_wall(const silo::geometry::SiloGeometry& geometry,
+                                            const dealii::Triangulation<2, 3>::cell_iterator& cell,
+                                            const dealii::Point<3>& point);
 
 /// The inverse: the midsurface point on the fibre through an inner-wall location (z clamped to the
 /// region's inner range first, as silo::geometry::wall_point does).

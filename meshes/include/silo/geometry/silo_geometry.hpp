@@ -41,16 +41,16 @@ struct SiloGeometry {
   double hopper_wall_thickness_m = 0.003;        ///< acrylic (assumed)
 
   double barrel_radius_m() const { return 0.5 * barrel_inner_diameter_m; }  ///< R
-  double orifice_radius_m() const { return 0.5 * orifice_diameter_m; }       ///< r_o
-  double hopper_angle_to_horizontal_rad() const;                              ///< alpha
-  double hopper_half_angle_from_vertical_deg() const;                         ///< beta = 90 - alpha
-  double hopper_half_angle_from_vertical_rad() const;                         ///< beta
+  double orifice_radius_m() const { return 0.5 * orifice_diameter_m; }      ///< r_o
+  double hopper_angle_to_horizontal_rad() const;                            ///< alpha
+  double hopper_half_angle_from_vertical_deg() const;                       ///< beta = 90 - alpha
+  double hopper_half_angle_from_vertical_rad() const;                       ///< beta
   /// h_h = (R - r_o) tan(alpha): the height of the hopper frustum (not of its virtual apex).
   double hopper_height_m() const;
   /// Slant (meridional) length of the hopper wall, s = (R - r_o) / cos(alpha).
   double hopper_slant_length_m() const;
-  double transition_z_m() const { return hopper_height_m(); }                 ///< z_t = h_h
-  double top_z_m() const { return transition_z_m() + barrel_height_m; }       ///< z_t + H
+  double transition_z_m() const { return hopper_height_m(); }            ///< z_t = h_h
+  double top_z_m() const { return transition_z_m() + barrel_height_m; }  ///< z_t + H
 
   /// Inner radius of the wall at height z: r_o + z / tan(alpha) in the hopper, R in the barrel.
   /// Heights outside [0, top] are clamped to the nearest end (r_o below, R above).
@@ -106,8 +106,8 @@ double meridional_position_m(const SiloGeometry& geometry, WallRegion region, do
 struct WallSensor {
   std::string name;
   WallRegion region;
-  double z_center_m;    ///< height of the patch centre on the wall
-  double theta_deg;     ///< angle of the patch centre
+  double z_center_m;      ///< height of the patch centre on the wall
+  double theta_deg;       ///< angle of the patch centre
   double side_m = 0.038;  ///< square patch: side along the meridian and along the circumference
 };
 
@@ -127,7 +127,6 @@ std::vector<WallSensor> default_sensors(const SiloGeometry& geometry);
 /// arc length (along the wall, so a patch may bend over the transition or lie on the cone) and within
 /// +-side/2 in circumferential arc length at the point's local radius. The point is first projected
 /// onto the wall with locate_on_wall. The edges belong to the patch.
-bool sensor_contains(const SiloGeometry& geometry, const WallSensor& sensor,
-                     const Eigen::Vector3d& point);
+bool sensor_contains(const SiloGeometry& geometry, const WallSensor& sensor, const Eigen::Vector3d& point);
 
 }  // namespace silo::geometry

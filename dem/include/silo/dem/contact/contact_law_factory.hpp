@@ -24,17 +24,19 @@ inline RollingResistanceModel rolling_model_from_string(const std::string& name)
 
 inline const char* to_string(RollingResistanceModel m) {
   switch (m) {
-    case RollingResistanceModel::none: return "none";
-    case RollingResistanceModel::constant_torque: return "type A (constant torque)";
-    case RollingResistanceModel::epsd: return "type C (EPSD)";
+    case RollingResistanceModel::none:
+      return "none";
+    case RollingResistanceModel::constant_torque:
+      return "type A (constant torque)";
+    case RollingResistanceModel::epsd:
+      return "type C (EPSD)";
   }
   return "?";
 }
 
 /// Calls `f.template operator()<Normal, Rolling>()` with the law types for the chosen models.
 template <typename Functor>
-decltype(auto) dispatch_contact_law(NormalTangentialLaw normal, RollingResistanceModel rolling,
-                                    Functor&& f) {
+decltype(auto) dispatch_contact_law(NormalTangentialLaw normal, RollingResistanceModel rolling, Functor&& f) {
   switch (normal) {
     case NormalTangentialLaw::hertz_mindlin:
       switch (rolling) {

@@ -7,13 +7,13 @@ namespace silo::dem {
 
 /// Geometry and kinematics of one contact, seen from particle i (partner j may be a wall).
 struct ContactKinematics {
-  Vec3 normal;               ///< unit normal pointing from j to i
-  double overlap_m;          ///< delta > 0
-  Vec3 relative_velocity;    ///< velocity of i's material point minus j's, at the contact point
+  Vec3 normal;                     ///< unit normal pointing from j to i
+  double overlap_m;                ///< delta > 0
+  Vec3 relative_velocity;          ///< velocity of i's material point minus j's, at the contact point
   Vec3 relative_angular_velocity;  ///< omega_i - omega_j
-  double effective_radius_m; ///< R* = r_i r_j / (r_i + r_j); r_i against a wall
-  double effective_mass_kg;  ///< m* = m_i m_j / (m_i + m_j); m_i against a wall
-  double rolling_inertia_kg_m2;  ///< equivalent rolling inertia (Ai et al. 2011, eq. 8)
+  double effective_radius_m;       ///< R* = r_i r_j / (r_i + r_j); r_i against a wall
+  double effective_mass_kg;        ///< m* = m_i m_j / (m_i + m_j); m_i against a wall
+  double rolling_inertia_kg_m2;    ///< equivalent rolling inertia (Ai et al. 2011, eq. 8)
 };
 
 /// History carried by one contact across time steps.

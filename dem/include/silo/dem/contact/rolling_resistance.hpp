@@ -15,8 +15,8 @@ namespace silo::dem {
 
 /// No rolling resistance: spheres roll freely.
 struct RollingNone {
-  static inline Vec3 torque(const ContactKinematics&, double, double, double, ContactHistory&,
-                            double, double) {
+  static inline Vec3 torque(const ContactKinematics&, double, double, double, ContactHistory&, double,
+                            double) {
     return Vec3::Zero();
   }
 };
