@@ -1,4 +1,5 @@
 add_executable(test_fem
+  test_shell_benchmarks.cpp
   test_shell_element.cpp
   test_shell_mesh.cpp)
 target_link_libraries(test_fem PRIVATE silo_fem silo_dealii GTest::gtest_main silo_warnings
