@@ -609,17 +609,22 @@ BodyShape flat_triangle_clump(double r, int material) {
   return make_clump_shape(spheres, 1200.0, material);
 }
 
+/// No gravity, no rolling resistance, a step of 1e-6 s (about 100 steps per contact).
+SimulationSettings collision_settings() {
+  SimulationSettings settings;
+  settings.time_step_s = 1e-6;
+  settings.gravity_m_s2 = Vec3::Zero();
+  settings.rolling_resistance = RollingResistanceModel::none;
+  settings.domain_min_m = Vec3::Constant(-0.05);
+  settings.domain_max_m = Vec3::Constant(0.05);
+  return settings;
+}
+
 TEST(ClumpRestitution, FlatClumpLandingOnThreeSpheresReboundsWithTheInputRestitution) {
   // Three simultaneous parallel contacts share the damping (m* / 3 each): the body rebounds with
   // the input e, as a single sphere does. Without the sharing it came back with 0.28 for 0.5.
   for (const double e : {0.3, 0.5, 0.8}) {
-    SimulationSettings settings;
-    settings.time_step_s = 1e-6;
-    settings.gravity_m_s2 = Vec3::Zero();
-    settings.rolling_resistance = RollingResistanceModel::none;
-    settings.domain_min_m = Vec3::Constant(-0.05);
-    settings.domain_max_m = Vec3::Constant(0.05);
-    Simulation sim(settings);
+    Simulation sim(collision_settings());
     const int m = sim.add_material({"bean", 1200.0, 5e7, 0.25});
     const int w = sim.add_material(testing::acrylic());
     sim.set_interaction(m, m, {e, 0.3, 0.0});
@@ -635,13 +640,7 @@ TEST(ClumpRestitution, FlatClumpLandingOnThreeSpheresReboundsWithTheInputRestitu
 
 TEST(ClumpRestitution, TwoFlatClumpsMeetingFaceToFaceReboundWithTheInputRestitution) {
   const double e = 0.5;
-  SimulationSettings settings;
-  settings.time_step_s = 1e-6;
-  settings.gravity_m_s2 = Vec3::Zero();
-  settings.rolling_resistance = RollingResistanceModel::none;
-  settings.domain_min_m = Vec3::Constant(-0.05);
-  settings.domain_max_m = Vec3::Constant(0.05);
-  Simulation sim(settings);
+  Simulation sim(collision_settings());
   const int m = sim.add_material({"bean", 1200.0, 5e7, 0.25});
   sim.set_interaction(m, m, {e, 0.3, 0.0});
   const double r = 0.004, v = 0.5;
