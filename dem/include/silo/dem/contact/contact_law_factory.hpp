@@ -1,5 +1,7 @@
-// The one place that turns the chosen contact model into code. The force loops are templates on
-// the law types, so the choice costs one switch per step and no virtual call per contact.
+// The contact models a case can choose, by name. The force loops are templates on the law types;
+// the one switch that picks them, once per step, is Simulation::compute_forces
+// (dem/src/contact_forces.cpp), so there is no virtual call per contact. A new law is one header
+// beside this one, one enum value here and one case in that switch.
 #pragma once
 
 #include "silo/dem/contact/hertz_mindlin.hpp"
@@ -32,23 +34,6 @@ inline const char* to_string(RollingResistanceModel m) {
       return "type C (EPSD)";
   }
   return "?";
-}
-
-/// Calls `f.template operator()<Normal, Rolling>()` with the law types for the chosen models.
-template <typename Functor>
-decltype(auto) dispatch_contact_law(NormalTangentialLaw normal, RollingResistanceModel rolling, Functor&& f) {
-  switch (normal) {
-    case NormalTangentialLaw::hertz_mindlin:
-      switch (rolling) {
-        case RollingResistanceModel::none:
-          return f.template operator()<HertzMindlin, RollingNone>();
-        case RollingResistanceModel::constant_torque:
-          return f.template operator()<HertzMindlin, RollingConstantTorque>();
-        case RollingResistanceModel::epsd:
-          return f.template operator()<HertzMindlin, RollingEPSD>();
-      }
-  }
-  throw std::logic_error("dispatch_contact_law: unknown model");
 }
 
 }  // namespace silo::dem
