@@ -5,6 +5,7 @@ add_library(silo_dem STATIC
   src/shape.cpp
   src/walls.cpp
   src/stl_io.cpp
+  src/gmsh_io.cpp
   src/time_step.cpp
   src/simulation.cpp
   src/integrator.cpp

@@ -20,20 +20,21 @@
 
 namespace silo::app {
 
-geometry::SiloGeometry silo_geometry(const CaseParameters& params) {
-  const auto& g = params.geometry;
-  geometry::SiloGeometry geo;
-  geo.barrel_inner_diameter_m = g.barrel_inner_diameter_m;
-  geo.barrel_height_m = g.barrel_height_m;
-  geo.hopper_angle_to_horizontal_deg =
-      g.hopper_angle_convention == "half-angle from vertical"
-          ? geometry::angle_to_horizontal_from_half_angle_deg(g.hopper_angle_deg)
-          : g.hopper_angle_deg;
-  geo.orifice_diameter_m = g.orifice_diameter_m;
-  geo.barrel_wall_thickness_m = g.barrel_wall_thickness_m;
-  geo.hopper_wall_thickness_m = g.hopper_wall_thickness_m;
-  geometry::validate(geo);
-  return geo;
+dem::SurfaceTriangulation wall_surface(const CaseParameters& params) {
+  const geometry::SiloGeometry geo = silo_geometry(params);
+  dem::SurfaceTriangulation surface;
+  if (params.geometry.wall_mesh == "generated") {
+    geometry::WallMeshResolution resolution;
+    resolution.circumferential_segments = params.geometry.circumferential_segments;
+    surface = geometry::generate_wall_mesh(geo, resolution);
+  } else {
+    surface = dem::read_wall_surface(params.geometry.wall_mesh, params.geometry.wall_mesh_length_unit_m);
+  }
+  const std::size_t misplaced = geometry::assign_wall_regions(surface, geo);
+  if (misplaced > 0)
+    std::cerr << "silo: warning: " << misplaced << " triangles of the wall mesh lie, by the Geometry section, "
+              << "in the other region than their tag\n";
+  return surface;
 }
 
 SiloDemModel build_silo_dem_model(const CaseParameters& params) {
@@ -46,15 +47,8 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
   const auto& geo = model.geometry;
   const auto& bean = params.bean;
 
-  // The wall surface first: a bad STL must fail before anything is written.
-  dem::SurfaceTriangulation wall_surface;
-  if (params.geometry.wall_mesh == "generated") {
-    geometry::WallMeshResolution resolution;
-    resolution.circumferential_segments = params.geometry.circumferential_segments;
-    wall_surface = geometry::generate_wall_mesh(geo, resolution);
-  } else {
-    wall_surface = dem::read_stl(params.geometry.wall_mesh, params.geometry.wall_mesh_length_unit_m);
-  }
+  // The wall surface first: a bad mesh must fail before anything is written.
+  const dem::SurfaceTriangulation silo_wall_surface = wall_surface(params);
 
   dem::SimulationSettings settings;
   settings.time_step_s = params.integration.time_step_s;
@@ -100,7 +94,7 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
       bean.shape == "clump" ? dem::make_three_sphere_bean(bean.length_m, bean.width_m, bean.thickness_m,
                                                           bean.density_kg_m3, m_bean)
                             : dem::make_sphere_shape(bean.diameter_m, bean.density_kg_m3, m_bean, "soybean"));
-  model.silo_wall = sim.add_wall(dem::TriangleMeshWall("silo wall", wall_surface, m_wall));
+  model.silo_wall = sim.add_wall(dem::TriangleMeshWall("silo wall", silo_wall_surface, m_wall));
   model.gate_wall =
       sim.add_wall(dem::TriangleMeshWall("gate", geometry::generate_gate_mesh(geo, 0.0), m_wall));
 
@@ -159,16 +153,17 @@ ParticleSnapshot snapshot_of(const dem::Simulation& sim) {
 void write_wall_elements(const dem::Simulation& sim, const std::filesystem::path& file) {
   CsvWriter out(file,
                 {"element_1", "wall_1", "centroid_x_m", "centroid_y_m", "centroid_z_m", "normal_x_1",
-                 "normal_y_1", "normal_z_1", "area_m2"},
+                 "normal_y_1", "normal_z_1", "area_m2", "region_1"},
                 {"Wall elements: element = row of wall_loads.csv; wall = index of the mesh wall (see the "
                  "startup report),",
-                 "-1 for a plane; the normal points towards the particles."});
+                 "-1 for a plane; the normal points towards the particles; region 0 = barrel, 1 = hopper,",
+                 "-1 = not the silo wall (the gate)."});
   for (int w = 0; w < static_cast<int>(sim.num_walls()); ++w) {
     const dem::TriangleMeshWall& wall = sim.wall(w);
     for (std::size_t t = 0; t < wall.num_triangles(); ++t) {
       const dem::Vec3 c = wall.centroid(t), n = wall.face_normal(t);
       out.add_row({static_cast<double>(sim.wall_element(w, t)), static_cast<double>(w), c.x(), c.y(), c.z(),
-                   n.x(), n.y(), n.z(), wall.area(t)});
+                   n.x(), n.y(), n.z(), wall.area(t), static_cast<double>(wall.region(t))});
     }
   }
   out.close();
@@ -271,6 +266,60 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     window_start = s.time_s();
   };
 
+  // The settled bed, as the wall model's static load case needs it: the wall loads averaged over
+  // the rest (after settling, before the gate opens), by bands of height, and the global balance of
+  // the walls' vertical force against the charge's weight over the same span.
+  std::vector<double> band_edges;
+  {
+    const double band = params.output.profile_band_height_m;
+    const auto split = [&](double z0, double z1, bool last) {
+      const int n = std::max(1, static_cast<int>(std::ceil((z1 - z0) / band - 1e-9)));
+      for (int k = 0; k < n; ++k) band_edges.push_back(z0 + (z1 - z0) * k / n);
+      if (last) band_edges.push_back(z1);
+    };
+    split(0.0, geo.transition_z_m(), false);
+    split(geo.transition_z_m(), geo.top_z_m(), true);
+  }
+  std::optional<dem::WallBandProfile> rest_profile;
+  dem::Vec3 rest_start_impulse = dem::Vec3::Zero();
+  double rest_start_s = 0.0;
+  const auto total_wall_impulse = [](const dem::Simulation& s) {
+    dem::Vec3 sum = dem::Vec3::Zero();
+    for (const auto& e : s.wall_impulses()) sum += e.impulse_N_s;
+    return sum;
+  };
+  nlohmann::json rest_record;
+  const auto record_rest = [&](const dem::Simulation& s) {
+    const double duration = s.time_s() - rest_start_s;
+    const auto bands = rest_profile->read(s);
+    CsvWriter profile(
+        dem_dir / "rest_wall_profile.csv",
+        {"z_bottom_m", "z_top_m", "region_1", "area_m2", "normal_Pa", "shear_down_Pa", "force_z_N"},
+        {"Settled wall pressure profile: the beans' mean loads on the silo wall over the rest before the",
+         "gate opened, by bands of height; region 0 = barrel, 1 = hopper; normal_Pa = wall pressure,",
+         "shear_down_Pa = wall friction along the downward meridian, force_z_N = vertical force (up +)."});
+    for (const auto& b : bands) {
+      const double region = 0.5 * (b.z_bottom_m + b.z_top_m) < geo.transition_z_m() ? 1.0 : 0.0;
+      profile.add_row({b.z_bottom_m, b.z_top_m, region, b.area_m2, b.normal_Pa, b.shear_down_Pa, b.force_z_N});
+    }
+    profile.close();
+    const double surface = dem::bed_surface_height_m(s, 2.0 * model.bean_diameter_m);
+    const double volume = geo.inner_volume_below(std::min(surface, geo.top_z_m()));
+    const double mass = s.total_mass_kg();
+    const double weight = mass * params.integration.gravity_m_s2;
+    const dem::Vec3 wall_force =
+        duration > 0.0 ? dem::Vec3((total_wall_impulse(s) - rest_start_impulse) / duration) : dem::Vec3::Zero();
+    rest_record = {{"duration_s", duration},
+                   {"bed_surface_z_m", surface},
+                   {"bed_surface_note", "mean over cells of 2 bean diameters of the highest bean top"},
+                   {"bed_mass_kg", mass},
+                   {"bulk_density_kg_m3", volume > 0.0 ? mass / volume : 0.0},
+                   {"bed_weight_N", weight},
+                   {"wall_support_z_N", -wall_force.z()},
+                   {"wall_support_note", "upward force of all walls and the gate on the beans, mean over the rest"},
+                   {"profile", "dem/rest_wall_profile.csv"}};
+  };
+
   std::optional<dem::MarkerLayer> markers;
   dem::SiloDischarge procedure(sim, model.procedure, model.bean_shape, model.gate_wall);
   dem::SiloDischarge::Observers observers;
@@ -308,6 +357,12 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   observers.phase_change = [&](const dem::Simulation& s, dem::DischargePhase phase) {
     std::cerr << "silo: t = " << s.time_s() << " s: " << dem::to_string(phase) << "\n";
     if (phase == dem::DischargePhase::settle) std::cerr << s.startup_report() << "\n";
+    if (phase == dem::DischargePhase::rest) {
+      rest_profile.emplace(s, model.silo_wall, band_edges);
+      rest_start_impulse = total_wall_impulse(s);
+      rest_start_s = s.time_s();
+    }
+    if (phase == dem::DischargePhase::discharge && rest_profile) record_rest(s);
     if (phase == dem::DischargePhase::discharge) {
       // The marker layer: the beans at half the fill height, tagged as the gate opens.
       double top = 0.0;
@@ -370,6 +425,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   summary["steps"] = steps;
   summary["wall_clock_s"] = wall_s;
   const auto& stats = sim.neighbor_statistics();
+  if (!rest_record.is_null()) summary["rest"] = rest_record;
   summary["neighbor_list_rebuilds"] = stats.rebuilds;
   summary["dropped_wall_contacts"] = stats.dropped_wall_contacts;
   {
@@ -382,6 +438,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
                             {"wall_loads", "dem/wall_loads.csv"},
                             {"wall_elements", "dem/wall_elements.csv"},
                             {"sensor_elements", "dem/sensor_elements.csv"}};
+  if (!rest_record.is_null()) outputs["rest_wall_profile"] = "dem/rest_wall_profile.csv";
   if (vtk) outputs["particles"] = "dem/particles/particles.pvd";
   manifest.set("outputs", outputs);
   manifest.set("result", summary);

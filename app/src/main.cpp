@@ -31,6 +31,11 @@ int main(int argc, char** argv) {
   dem_cmd->add_option("--out,-o", out_dir, "Output folder (created; must be empty unless --force)")
       ->required();
   dem_cmd->add_flag("--force", force, "Write into a non-empty output folder");
+  unsigned int seed_override = 0;
+  dem_cmd
+      ->add_option("--seed", seed_override,
+                   "Seed of the fill's random insertion, replacing the deck's Run/Seed (for ensembles)")
+      ->check(CLI::PositiveNumber);
 
   auto* fem_cmd = app.add_subcommand(
       "fem",
@@ -61,10 +66,14 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (dem_cmd->parsed()) {
-      const silo::app::CaseParameters params =
+      silo::app::CaseParameters params =
           case_file.empty() ? silo::app::parse_case_text(silo::app::embedded_default_case_text(),
                                                          silo::app::embedded_default_case_name())
                             : silo::app::parse_case_file(case_file);
+      if (dem_cmd->count("--seed") > 0) {
+        params.run.seed = seed_override;
+        params.as_parsed["Run"]["Seed"] = std::to_string(seed_override);  // as the deck would hold it
+      }
       silo::app::DemRunOptions options;
       options.output_directory = out_dir;
       options.force = force;

@@ -13,6 +13,9 @@
 //   4. read the values into the structs and check what a pattern cannot express.
 #include "silo/app/parameters.hpp"
 
+#include "silo/dem/surface_triangulation.hpp"
+#include "silo/geometry/wall_mesh.hpp"
+
 #include <deal.II/base/parameter_handler.h>
 
 #include <algorithm>
@@ -279,11 +282,15 @@ void declare_parameters(Schema& s, const GeometryParameters& d) {
          "Thickness of the acrylic hopper wall, in m. Not stated by the study: 3 mm, as the "
          "barrel (assumed).");
   s.path("Wall mesh", d.wall_mesh,
-         "'generated' builds the wall mesh from the dimensions above; otherwise the path of an "
-         "STL file of the inner wall surface (a relative path starts at the deck's folder).");
+         "'generated' builds the wall mesh from the dimensions above; otherwise the path of the "
+         "inner wall surface as a triangulated STL (.stl) or Gmsh ASCII (.msh, format 2.2 or 4.1) "
+         "file (a relative path starts at the deck's folder). Regions named 'barrel' and 'hopper' "
+         "(Gmsh physical surfaces, or named solids of an ASCII STL) give each triangle its wall "
+         "region; an untagged surface is tagged from the dimensions above. The normals must point "
+         "into the silo. meshes/reference holds the generated walls of the study's three silos.");
   s.real("Wall mesh length unit", d.wall_mesh_length_unit_m, 0.0, 1.0, "m",
-         "Length of one STL unit, in m: 1 for an STL in metres, 0.001 for one in millimetres "
-         "(not used by a generated mesh).");
+         "Length of one unit of the wall mesh file, in m: 1 for a file in metres, 0.001 for one "
+         "in millimetres (not used by a generated mesh).");
   s.integer("Circumferential segments", d.circumferential_segments, 8, 4096, "-",
             "Number of facets around the circumference of the generated wall mesh "
             "(dimensionless).");
@@ -501,6 +508,10 @@ void declare_parameters(Schema& s, const OutputParameters& d) {
   s.real("Wall load window", d.wall_load_window_s, 0.0, kMaxTime_s, "s",
          "Length of the consecutive windows over which every wall element's impulse is written "
          "(dem/wall_loads.csv), in s (> 0).");
+  s.real("Profile band height", d.profile_band_height_m, 0.0, 1.0, "m",
+         "Height of the bands of the settled wall pressure profile (dem/rest_wall_profile.csv: the "
+         "wall loads averaged over the rest before the gate opens), in m (> 0); hopper and barrel "
+         "are split into equal bands no higher than this, meeting at the transition.");
   s.leave();
 }
 
@@ -510,6 +521,7 @@ void parse_parameters(const ParameterHandler& prm, OutputParameters& p) {
   p.load_cell_interval_s = prm.get_double(path, "Load cell interval");
   p.sensor_interval_s = prm.get_double(path, "Sensor interval");
   p.wall_load_window_s = prm.get_double(path, "Wall load window");
+  p.profile_band_height_m = prm.get_double(path, "Profile band height");
 }
 
 void declare_parameters(Schema& s, const ShellModelParameters& d) {
@@ -911,9 +923,19 @@ void check_case(const Checker& c, const CaseParameters& p, const std::filesystem
         file.string() == p.geometry.wall_mesh ? "" : " (looked for '" + file.string() + "')";
     if (!std::filesystem::exists(file, error))
       c.fail(key, "file '" + p.geometry.wall_mesh + "' does not exist" + where +
-                      "; give an STL file or 'generated'");
+                      "; give an STL (.stl) or Gmsh (.msh) file, or 'generated'");
     if (!std::filesystem::is_regular_file(file, error))
       c.fail(key, "'" + p.geometry.wall_mesh + "' is not a regular file" + where);
+    // Read it now, so that a malformed mesh or an unknown region name fails before any work.
+    try {
+      dem::SurfaceTriangulation surface =
+          dem::read_wall_surface(file.string(), p.geometry.wall_mesh_length_unit_m);
+      if (surface.triangles.empty()) c.fail(key, "'" + file.string() + "' holds no triangles");
+      geometry::assign_wall_regions(surface, silo_geometry(p));
+    } catch (const std::exception& e) {
+      if (dynamic_cast<const InputError*>(&e) != nullptr) throw;
+      c.fail(key, e.what());
+    }
   }
 
   // Bean
@@ -979,6 +1001,7 @@ void check_case(const Checker& c, const CaseParameters& p, const std::filesystem
   c.positive("Output/Load cell interval");
   c.positive("Output/Sensor interval");
   c.positive("Output/Wall load window");
+  c.positive("Output/Profile band height");
 
   // Shell model
   {
@@ -1027,6 +1050,22 @@ CaseParameters parse_deck(const std::string& text, const std::string& name,
 }
 
 }  // namespace
+
+geometry::SiloGeometry silo_geometry(const CaseParameters& params) {
+  const auto& g = params.geometry;
+  geometry::SiloGeometry geo;
+  geo.barrel_inner_diameter_m = g.barrel_inner_diameter_m;
+  geo.barrel_height_m = g.barrel_height_m;
+  geo.hopper_angle_to_horizontal_deg =
+      g.hopper_angle_convention == "half-angle from vertical"
+          ? geometry::angle_to_horizontal_from_half_angle_deg(g.hopper_angle_deg)
+          : g.hopper_angle_deg;
+  geo.orifice_diameter_m = g.orifice_diameter_m;
+  geo.barrel_wall_thickness_m = g.barrel_wall_thickness_m;
+  geo.hopper_wall_thickness_m = g.hopper_wall_thickness_m;
+  geometry::validate(geo);
+  return geo;
+}
 
 CaseParameters parse_case_file(const std::string& path) {
   namespace fs = std::filesystem;

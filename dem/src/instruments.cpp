@@ -1,6 +1,8 @@
 #include "silo/dem/instruments.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <map>
 #include <stdexcept>
 #include <unordered_map>
 #include <utility>
@@ -62,6 +64,83 @@ WallPatchGauge::Reading WallPatchGauge::read(const Simulation& sim) {
   last_impulse_ = std::move(now);
   last_time_s_ = sim.time_s();
   return r;
+}
+
+WallBandProfile::WallBandProfile(const Simulation& sim, int wall, std::vector<double> band_edges_m)
+    : wall_(wall), edges_(std::move(band_edges_m)) {
+  if (edges_.size() < 2) throw std::invalid_argument("WallBandProfile: fewer than two band edges");
+  for (std::size_t i = 1; i < edges_.size(); ++i)
+    if (!(edges_[i] > edges_[i - 1])) throw std::invalid_argument("WallBandProfile: band edges must increase");
+  const TriangleMeshWall& mesh = sim.wall(wall_);
+  band_of_triangle_.assign(mesh.num_triangles(), -1);
+  for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
+    const double z = mesh.centroid(t).z();
+    if (z < edges_.front() || z >= edges_.back()) continue;
+    const auto upper = std::upper_bound(edges_.begin(), edges_.end(), z);
+    band_of_triangle_[t] = static_cast<int>(upper - edges_.begin()) - 1;
+  }
+  start(sim);
+}
+
+void WallBandProfile::start(const Simulation& sim) {
+  const TriangleMeshWall& mesh = sim.wall(wall_);
+  start_impulse_.resize(mesh.num_triangles());
+  for (std::size_t t = 0; t < mesh.num_triangles(); ++t)
+    start_impulse_[t] = sim.wall_impulses()[sim.wall_element(wall_, t)].impulse_N_s;
+  start_time_s_ = sim.time_s();
+}
+
+std::vector<WallBandProfile::Band> WallBandProfile::read(const Simulation& sim) const {
+  const TriangleMeshWall& mesh = sim.wall(wall_);
+  std::vector<Band> bands(edges_.size() - 1);
+  for (std::size_t k = 0; k < bands.size(); ++k) {
+    bands[k].z_bottom_m = edges_[k];
+    bands[k].z_top_m = edges_[k + 1];
+  }
+  const double interval = sim.time_s() - start_time_s_;
+  std::vector<double> normal(bands.size(), 0.0), shear(bands.size(), 0.0), force_z(bands.size(), 0.0);
+  for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
+    const int k = band_of_triangle_[t];
+    if (k < 0) continue;
+    const auto band = static_cast<std::size_t>(k);
+    bands[band].area_m2 += mesh.area(t);
+    if (!(interval > 0.0)) continue;
+    const Vec3 force = (sim.wall_impulses()[sim.wall_element(wall_, t)].impulse_N_s - start_impulse_[t]) / interval;
+    // The face normal points towards the particles: they push along -n.
+    const Vec3& n = mesh.face_normal(t);
+    normal[band] += -force.dot(n);
+    // The downward meridian: -z projected onto the wall's tangent plane (on a vertical or conical
+    // wall of revolution this is the meridian; a horizontal triangle has none and adds no shear).
+    const Vec3 down = -Vec3::UnitZ() + n.z() * n;
+    const double length = down.norm();
+    if (length > 1e-12) shear[band] += force.dot(down / length);
+    force_z[band] += force.z();
+  }
+  for (std::size_t k = 0; k < bands.size(); ++k) {
+    if (bands[k].area_m2 > 0.0) {
+      bands[k].normal_Pa = normal[k] / bands[k].area_m2;
+      bands[k].shear_down_Pa = shear[k] / bands[k].area_m2;
+    }
+    bands[k].force_z_N = force_z[k];
+  }
+  return bands;
+}
+
+double bed_surface_height_m(const Simulation& sim, double cell_m, double z_min_m) {
+  if (!(cell_m > 0.0)) throw std::invalid_argument("bed_surface_height_m: the cell must be positive");
+  std::map<std::pair<long, long>, double> highest;
+  for (std::size_t b = 0; b < sim.num_bodies(); ++b) {
+    const Vec3& x = sim.body_position(b);
+    if (x.z() < z_min_m) continue;
+    const double top = x.z() + sim.shape(sim.body_shape(b)).bounding_radius_m;
+    const std::pair<long, long> cell{std::lround(std::floor(x.x() / cell_m)), std::lround(std::floor(x.y() / cell_m))};
+    const auto [it, inserted] = highest.emplace(cell, top);
+    if (!inserted) it->second = std::max(it->second, top);
+  }
+  if (highest.empty()) return 0.0;
+  double sum = 0.0;
+  for (const auto& [cell, top] : highest) sum += top;
+  return sum / static_cast<double>(highest.size());
 }
 
 MarkerLayer::MarkerLayer(const Simulation& sim, const Settings& settings) : settings_(settings) {

@@ -9,7 +9,11 @@
 // endloop / endfacet", then "endsolid name". Keywords are read case-insensitively, one per line.
 // The stored normals are ignored: the vertex order (counter-clockwise seen from the side the normal
 // points to) is what defines a triangle's orientation here, and it is kept as read.
+// A file may hold several solids; each solid's name is a region (see read_stl). Binary STL has no
+// regions.
 #include "silo/dem/surface_triangulation.hpp"
+
+#include "surface_builder.hpp"
 
 #include <algorithm>
 #include <array>
@@ -24,7 +28,6 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 #include <vector>
 
 namespace silo::dem {
@@ -34,139 +37,7 @@ namespace {
 constexpr std::size_t binary_header_bytes = 80;
 constexpr std::size_t binary_record_bytes = 50;
 
-// ---------------------------------------------------------------------------------------------
-// Vertex welding: merges vertices within a tolerance through a hash grid of cell size = tolerance,
-// so that each new vertex is compared only with those in its own and the 26 neighbouring cells
-// (expected O(1) per vertex instead of O(n)).
-// ---------------------------------------------------------------------------------------------
-
-struct CellKey {
-  std::int64_t i, j, k;
-  bool operator==(const CellKey& other) const { return i == other.i && j == other.j && k == other.k; }
-};
-
-struct CellKeyHash {
-  std::size_t operator()(const CellKey& key) const {
-    // Large odd multipliers (as in Teschner et al. 2003, "Optimized spatial hashing").
-    const auto h = static_cast<std::uint64_t>(key.i) * 73856093u ^
-                   static_cast<std::uint64_t>(key.j) * 19349663u ^
-                   static_cast<std::uint64_t>(key.k) * 83492791u;
-    return static_cast<std::size_t>(h);
-  }
-};
-
-class VertexWelder {
-public:
-  VertexWelder(std::vector<Vec3>& vertices, double tolerance, const std::string& path)
-      : vertices_(vertices), tolerance_(tolerance), path_(path) {}
-
-  /// Index of a stored vertex within the tolerance of p (the first one stored), or of p, newly added.
-  std::uint32_t index_of(const Vec3& p) {
-    const CellKey cell = cell_of(p);
-    // Exact merging (tolerance 0) compares within the cell only: equal points share a cell.
-    const std::int64_t reach = tolerance_ > 0.0 ? 1 : 0;
-    for (std::int64_t di = -reach; di <= reach; ++di) {
-      for (std::int64_t dj = -reach; dj <= reach; ++dj) {
-        for (std::int64_t dk = -reach; dk <= reach; ++dk) {
-          const auto found = grid_.find({cell.i + di, cell.j + dj, cell.k + dk});
-          if (found == grid_.end()) continue;
-          for (const std::uint32_t candidate : found->second) {
-            if ((vertices_[candidate] - p).norm() <= tolerance_) return candidate;
-          }
-        }
-      }
-    }
-    if (vertices_.size() >= std::numeric_limits<std::uint32_t>::max()) {
-      throw std::runtime_error(path_ + ": too many vertices for 32-bit indices");
-    }
-    const auto index = static_cast<std::uint32_t>(vertices_.size());
-    vertices_.push_back(p);
-    grid_[cell].push_back(index);
-    return index;
-  }
-
-private:
-  CellKey cell_of(const Vec3& p) const {
-    std::array<std::int64_t, 3> index{};
-    for (int d = 0; d < 3; ++d) {
-      if (tolerance_ > 0.0) {
-        const double scaled = std::floor(p[d] / tolerance_);
-        // Keeps the conversion to int64 defined; a merge tolerance this small for such a coordinate
-        // is a caller error.
-        if (!(std::abs(scaled) < 4.0e18)) {
-          throw std::runtime_error(path_ + ": coordinate too large for the vertex merge tolerance");
-        }
-        index[static_cast<std::size_t>(d)] = static_cast<std::int64_t>(scaled);
-      } else {
-        // Exact merging: the key is the coordinate's bit pattern (+ 0.0 turns -0.0 into +0.0).
-        const double coordinate = p[d] + 0.0;
-        std::memcpy(&index[static_cast<std::size_t>(d)], &coordinate, sizeof coordinate);
-      }
-    }
-    return {index[0], index[1], index[2]};
-  }
-
-  std::vector<Vec3>& vertices_;
-  double tolerance_;
-  const std::string& path_;
-  std::unordered_map<CellKey, std::vector<std::uint32_t>, CellKeyHash> grid_;
-};
-
-/// Collects the triangles of a file, welding their vertices, and drops degenerate ones.
-class SurfaceBuilder {
-public:
-  SurfaceBuilder(double length_scale, double merge_tolerance_m, const std::string& path)
-      : length_scale_(length_scale), welder_(surface_.vertices, merge_tolerance_m, path) {}
-
-  void add_triangle(const std::array<Vec3, 3>& corners_in_file_units) {
-    std::array<std::uint32_t, 3> triangle{};
-    for (std::size_t c = 0; c < 3; ++c) {
-      triangle[c] = welder_.index_of(length_scale_ * corners_in_file_units[c]);
-    }
-    surface_.triangles.push_back(triangle);
-  }
-
-  /// Drops triangles of zero area (two corners welded into one, or three collinear corners) and the
-  /// vertices only they used; keeps the order and orientation of the others.
-  SurfaceTriangulation finish() {
-    auto& vertices = surface_.vertices;
-    auto& triangles = surface_.triangles;
-    auto degenerate = [&](const std::array<std::uint32_t, 3>& t) {
-      if (t[0] == t[1] || t[1] == t[2] || t[0] == t[2]) return true;
-      const Vec3 e1 = vertices[t[1]] - vertices[t[0]];
-      const Vec3 e2 = vertices[t[2]] - vertices[t[0]];
-      const Vec3 e3 = vertices[t[2]] - vertices[t[1]];
-      const double longest_squared = std::max({e1.squaredNorm(), e2.squaredNorm(), e3.squaredNorm()});
-      // |e1 x e2| = 2 area; zero up to rounding relative to the triangle's own size.
-      return e1.cross(e2).norm() <= 1e-12 * longest_squared;
-    };
-    triangles.erase(std::remove_if(triangles.begin(), triangles.end(), degenerate), triangles.end());
-
-    // Renumber the vertices still in use, in their original order.
-    constexpr std::uint32_t unused = std::numeric_limits<std::uint32_t>::max();
-    std::vector<std::uint32_t> new_index(vertices.size(), unused);
-    for (const auto& t : triangles) {
-      for (const std::uint32_t v : t) new_index[v] = 0;
-    }
-    std::vector<Vec3> kept;
-    kept.reserve(vertices.size());
-    for (std::size_t v = 0; v < vertices.size(); ++v) {
-      if (new_index[v] == unused) continue;
-      new_index[v] = static_cast<std::uint32_t>(kept.size());
-      kept.push_back(vertices[v]);
-    }
-    for (auto& t : triangles) {
-      for (std::uint32_t& v : t) v = new_index[v];
-    }
-    vertices = std::move(kept);
-    return std::move(surface_);
-  }
-
-private:
-  double length_scale_;
-  SurfaceTriangulation surface_;
-  VertexWelder welder_;
-};
+using detail::SurfaceBuilder;
 
 // ---------------------------------------------------------------------------------------------
 // Binary
@@ -241,6 +112,7 @@ public:
         case State::before_solid:
           if (keyword != "solid") fail("expected 'solid', found '" + tokens_[0] + "'");
           any_solid = true;
+          begin_solid();
           state = State::in_solid;
           break;
         case State::in_solid:
@@ -274,7 +146,7 @@ public:
           break;
         case State::after_endloop:
           if (keyword != "endfacet") fail("expected 'endfacet'");
-          builder_.add_triangle(corners);
+          builder_.add_triangle(corners, current_region_);
           state = State::in_solid;
           break;
       }
@@ -291,7 +163,28 @@ public:
     }
   }
 
+  /// The solids' names as regions, in order of first appearance; empty when no solid has a name or
+  /// all facets lie in one solid (the surface is then untagged: a lone solid's name is an
+  /// exporter's label, "solid Mesh", more often than a region).
+  std::vector<std::string> region_names() const {
+    return any_named_solid_ && names_.size() > 1 ? names_ : std::vector<std::string>{};
+  }
+
 private:
+  /// A "solid NAME" line: NAME (the words after the keyword, joined by single spaces) becomes the
+  /// region of the facets up to the next solid.
+  void begin_solid() {
+    std::string name;
+    for (std::size_t i = 1; i < tokens_.size(); ++i) {
+      if (i > 1) name += ' ';
+      name += tokens_[i];
+    }
+    if (!name.empty()) any_named_solid_ = true;
+    const auto found = std::find(names_.begin(), names_.end(), name);
+    current_region_ = static_cast<int>(found - names_.begin());
+    if (found == names_.end()) names_.push_back(name);
+  }
+
   [[noreturn]] void fail(const std::string& what) const {
     std::ostringstream message;
     message << path_ << ':' << line_number_ << ": " << what;
@@ -332,6 +225,9 @@ private:
   SurfaceBuilder& builder_;
   std::size_t line_number_ = 0;
   std::vector<std::string> tokens_;
+  std::vector<std::string> names_;  // of the solids, first appearance first ("" for an unnamed one)
+  int current_region_ = -1;
+  bool any_named_solid_ = false;
 };
 
 }  // namespace
@@ -362,8 +258,9 @@ SurfaceTriangulation read_stl(const std::string& path, double length_scale, doub
     }
   }
   std::istringstream text(std::string(bytes.begin(), bytes.end()));
-  AsciiParser(text, path, builder).parse();
-  return builder.finish();
+  AsciiParser parser(text, path, builder);
+  parser.parse();
+  return builder.finish(parser.region_names());
 }
 
 void write_stl(const SurfaceTriangulation& surface, const std::string& path, const std::string& header) {

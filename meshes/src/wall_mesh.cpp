@@ -3,11 +3,13 @@
 #include "silo/dem/types.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace silo::geometry {
@@ -139,6 +141,10 @@ silo::dem::SurfaceTriangulation generate_wall_mesh(const SiloGeometry& g,
       mesh.region.push_back(region);
     }
   }
+  // The names of the tags, indexed as WallRegion.
+  mesh.region_names.resize(2);
+  mesh.region_names[static_cast<std::size_t>(WallRegion::barrel)] = "barrel";
+  mesh.region_names[static_cast<std::size_t>(WallRegion::hopper)] = "hopper";
   return mesh;
 }
 
@@ -154,6 +160,44 @@ silo::dem::SurfaceTriangulation generate_gate_mesh(const SiloGeometry& g, double
   // Counter-clockwise seen from above: normal +z, towards the material resting on the gate.
   gate.triangles = {{0, 1, 2}, {0, 2, 3}};
   return gate;
+}
+
+std::size_t assign_wall_regions(silo::dem::SurfaceTriangulation& surface, const SiloGeometry& geometry) {
+  const auto centroid_region = [&](std::size_t t) {
+    const auto& tri = surface.triangles[t];
+    const Eigen::Vector3d c =
+        (surface.vertices[tri[0]] + surface.vertices[tri[1]] + surface.vertices[tri[2]]) / 3.0;
+    return static_cast<int>(locate_on_wall(geometry, c).region);
+  };
+  std::size_t disagreeing = 0;
+  if (surface.region.empty()) {
+    surface.region.resize(surface.triangles.size());
+    for (std::size_t t = 0; t < surface.triangles.size(); ++t) surface.region[t] = centroid_region(t);
+  } else {
+    // The file's names, in its own order, onto WallRegion.
+    std::vector<int> wall_region(surface.region_names.size(), -1);
+    for (std::size_t k = 0; k < surface.region_names.size(); ++k) {
+      std::string name = surface.region_names[k];
+      std::transform(name.begin(), name.end(), name.begin(),
+                     [](unsigned char ch) { return static_cast<char>(std::tolower(ch)); });
+      if (name == "barrel") wall_region[k] = static_cast<int>(WallRegion::barrel);
+      if (name == "hopper") wall_region[k] = static_cast<int>(WallRegion::hopper);
+    }
+    for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
+      const int tag = surface.region[t];
+      if (tag < 0 || static_cast<std::size_t>(tag) >= wall_region.size() || wall_region[static_cast<std::size_t>(tag)] < 0) {
+        const std::string name = tag >= 0 && static_cast<std::size_t>(tag) < surface.region_names.size()
+                                     ? surface.region_names[static_cast<std::size_t>(tag)]
+                                     : std::to_string(tag);
+        throw std::invalid_argument("wall region '" + name + "' (triangle " + std::to_string(t + 1) +
+                                    ") is neither 'barrel' nor 'hopper': name the wall's regions so");
+      }
+      surface.region[t] = wall_region[static_cast<std::size_t>(tag)];
+      if (surface.region[t] != centroid_region(t)) ++disagreeing;
+    }
+  }
+  surface.region_names = {"barrel", "hopper"};
+  return disagreeing;
 }
 
 }  // namespace silo::geometry

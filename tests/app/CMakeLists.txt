@@ -10,6 +10,15 @@ gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 PROPERTIES LABELS app ENVIRON
 # The `silo` command as a user runs it.
 add_executable(test_cli test_cli.cpp)
 target_link_libraries(test_cli PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json silo_warnings)
-target_compile_definitions(test_cli PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:silo>")
+target_compile_definitions(test_cli PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:silo>" SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_cli silo)
 gtest_discover_tests(test_cli DISCOVERY_TIMEOUT 60 PROPERTIES LABELS cli ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# The reference silo's procedure judged against physics: runs of thousands of beans (a minute or
+# more each), label `silo`.
+add_executable(test_reference_silo test_reference_silo.cpp)
+target_link_libraries(test_reference_silo PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json silo_warnings)
+target_compile_definitions(test_reference_silo PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:silo>")
+add_dependencies(test_reference_silo silo)
+gtest_discover_tests(test_reference_silo DISCOVERY_TIMEOUT 60 PROPERTIES LABELS silo TIMEOUT 1500
+  ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

@@ -1,49 +1,21 @@
 // Application tests of the `silo` command: what a user sees, run as a separate process.
+#include "cli_support.hpp"
+
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include <sys/wait.h>
-#include <unistd.h>
-
 namespace fs = std::filesystem;
+using namespace silo_cli_test;
 
 namespace {
-
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-};
-
-Result run(const std::string& args) {
-  // ctest runs several test processes at once: the log name must be unique across processes.
-  static int calls = 0;
-  const fs::path log = fs::temp_directory_path() /
-                       ("silo_cli_" + std::to_string(::getpid()) + "_" + std::to_string(calls++) + ".log");
-  const std::string command = std::string(SILO_EXECUTABLE) + " " + args + " > " + log.string() + " 2>&1";
-  const int status = std::system(command.c_str());
-  std::ifstream in(log);
-  std::stringstream text;
-  text << in.rdbuf();
-  in.close();
-  fs::remove(log);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
-}
-
-std::string read(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 /// A small silo (100 mm barrel) with 80 beans: the whole procedure in a few seconds.
 fs::path write_tiny_case(const fs::path& dir, const std::string& extra = "",
@@ -64,37 +36,6 @@ fs::path write_tiny_case(const fs::path& dir, const std::string& extra = "",
       << extra;
   return deck;
 }
-
-/// The numeric rows of one of the run's CSV files (comments and the header skipped).
-std::vector<std::vector<double>> read_rows(const fs::path& file) {
-  std::ifstream in(file);
-  std::vector<std::vector<double>> rows;
-  bool header = true;
-  for (std::string line; std::getline(in, line);) {
-    if (line.empty() || line[0] == '#') continue;
-    if (header) {
-      header = false;
-      continue;
-    }
-    std::vector<double> row;
-    std::stringstream fields(line);
-    for (std::string field; std::getline(fields, field, ',');) row.push_back(std::stod(field));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
-class SiloCli : public ::testing::Test {
-protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("silo_cli_test_" + std::to_string(::getpid()) + "_" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
 
 TEST_F(SiloCli, VersionAndHelp) {
   const Result v = run("--version");
@@ -247,6 +188,77 @@ TEST_F(SiloCli, SameSeedSameLoadCellRecord) {
   ASSERT_EQ(run("dem " + deck.string() + " --out " + (dir_ / "b").string()).exit_code, 0);
   EXPECT_EQ(read(dir_ / "a" / "dem" / "mass.csv"), read(dir_ / "b" / "dem" / "mass.csv"));
   EXPECT_EQ(read(dir_ / "a" / "dem" / "wall_sensors.csv"), read(dir_ / "b" / "dem" / "wall_sensors.csv"));
+}
+
+/// The reference silo (default geometry, 40 mm orifice) with 80 beans and a given wall mesh entry.
+fs::path write_reference_case(const fs::path& dir, const std::string& name, const std::string& wall_mesh) {
+  const fs::path deck = dir / name;
+  std::ofstream out(deck);
+  out << "subsection Geometry\n  set Wall mesh = " << wall_mesh
+      << "\nend\n"
+         "subsection Procedure\n  set Fill count = 80\n  set Insertion rate = 4000\n  set Rest time = 0.02\n"
+         "  set Maximum settle time = 0.5\n  set Settled kinetic energy = 1e-6\n  set Maximum discharge time "
+         "= 3\nend\n"
+         "subsection Output\n  set Snapshot interval = 0\nend\n";
+  return deck;
+}
+
+// A wall mesh read from a file replaces the generated one: the committed Gmsh file of the 40 mm silo
+// is the generator's mesh to the bit, with its regions, so the run is the same run.
+TEST_F(SiloCli, AGmshWallMeshWithNamedRegionsRunsAsTheGeneratedWall) {
+  const std::string msh = std::string(SILO_SOURCE_DIR) + "/meshes/reference/silo_d40.msh";
+  ASSERT_TRUE(fs::exists(msh));
+  ASSERT_EQ(run("dem " + write_reference_case(dir_, "generated.prm", "generated").string() + " --out " +
+                (dir_ / "generated").string())
+                .exit_code,
+            0);
+  const Result r = run("dem " + write_reference_case(dir_, "file.prm", msh).string() + " --out " +
+                       (dir_ / "file").string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  for (const char* output : {"mass.csv", "wall_sensors.csv", "wall_elements.csv", "rest_wall_profile.csv"})
+    EXPECT_EQ(read_rows(dir_ / "generated" / "dem" / output), read_rows(dir_ / "file" / "dem" / output)) << output;
+  // Both regions are there, the hopper below the transition (z_t = 0.0785 m) and the barrel above.
+  int barrel = 0, hopper = 0;
+  for (const auto& e : read_rows(dir_ / "file" / "dem" / "wall_elements.csv")) {
+    if (e[1] != 0.0) continue;  // the gate
+    if (e[9] == 0.0) {
+      ++barrel;
+      EXPECT_GT(e[4], 0.0785);
+    }
+    if (e[9] == 1.0) {
+      ++hopper;
+      EXPECT_LT(e[4], 0.0786);
+    }
+  }
+  EXPECT_EQ(barrel + hopper, 11648);
+  EXPECT_GT(hopper, 0);
+}
+
+// A region the silo does not know, or a broken file, fails before anything is written, naming the
+// deck's entry and the mesh file's line.
+TEST_F(SiloCli, AWallMeshWithAnUnknownRegionOrABadLineIsRefused) {
+  const std::string mesh_text =
+      "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n$PhysicalNames\n1\n2 1 \"lid\"\n$EndPhysicalNames\n"
+      "$Entities\n0 0 1 0\n1 -1 -1 0 1 1 0 1 1 0\n$EndEntities\n"
+      "$Nodes\n1 3 1 3\n2 1 0 3\n1\n2\n3\n0 0 0\n0.1 0 0\n0 0.1 0\n$EndNodes\n"
+      "$Elements\n1 1 1 1\n2 1 2 1\n1 1 2 3\n$EndElements\n";
+  {
+    std::ofstream(dir_ / "lid.msh") << mesh_text;
+    std::string broken = mesh_text;
+    broken.replace(broken.find("0.1 0 0"), 7, "0.1 zero 0");
+    std::ofstream(dir_ / "broken.msh") << broken;
+  }
+  const Result lid = run("dem " + write_reference_case(dir_, "lid.prm", "lid.msh").string() + " --out " +
+                         (dir_ / "never").string());
+  EXPECT_EQ(lid.exit_code, 2) << lid.output;
+  EXPECT_NE(lid.output.find("lid.prm:2"), std::string::npos) << lid.output;
+  EXPECT_NE(lid.output.find("Geometry/Wall mesh"), std::string::npos) << lid.output;
+  EXPECT_NE(lid.output.find("'lid'"), std::string::npos) << lid.output;
+  const Result broken = run("dem " + write_reference_case(dir_, "broken.prm", "broken.msh").string() +
+                            " --out " + (dir_ / "never").string());
+  EXPECT_EQ(broken.exit_code, 2) << broken.output;
+  EXPECT_NE(broken.output.find("broken.msh:19"), std::string::npos) << broken.output;
+  EXPECT_FALSE(fs::exists(dir_ / "never"));
 }
 
 /// A coarse shell of the reference silo (p = 2): the standalone shell run in a second or two.

@@ -87,6 +87,61 @@ TEST(WallPatchGauge, APatchOffTheContactReadsNothingAndBadPatchesAreRefused) {
   EXPECT_THROW(WallPatchGauge("bad", rig.sim, rig.wall, {plate.num_triangles()}), std::invalid_argument);
 }
 
+TEST(WallBandProfile, ResolvesTheRestingSphereIntoPressureAndDownhillFriction) {
+  const double tilt = 0.3;
+  RestingOnPlate rig(tilt);
+  // The tilted plate spans z in +-0.04 sin(tilt); three bands over it, one below it (empty).
+  const double h = 0.04 * std::sin(tilt);
+  WallBandProfile profile(rig.sim, rig.wall, {-2 * h, -h, -h / 3, h / 3, 1.01 * h});
+  const Vec3 v0 = rig.sim.body_velocity(0);
+  const double t0 = rig.sim.time_s();
+  rig.sim.run_steps(5000);
+  const auto bands = profile.read(rig.sim);
+  ASSERT_EQ(bands.size(), 4u);
+  const double interval = rig.sim.time_s() - t0;
+  const Vec3 push = -(rig.sim.body_mass(0) * (rig.sim.body_velocity(0) - v0) -
+                      rig.sim.body_mass(0) * Vec3(0.0, 0.0, -9.81) * interval) /
+                    interval;
+  const Vec3 n(0.0, -std::sin(tilt), std::cos(tilt));
+  const Vec3 downhill(0.0, -std::cos(tilt), -std::sin(tilt));
+  double normal = 0.0, shear = 0.0, force_z = 0.0, area = 0.0;
+  for (const auto& b : bands) {
+    normal += b.normal_Pa * b.area_m2;
+    shear += b.shear_down_Pa * b.area_m2;
+    force_z += b.force_z_N;
+    area += b.area_m2;
+  }
+  EXPECT_EQ(bands[0].area_m2, 0.0);
+  EXPECT_NEAR(area, 0.08 * 0.08, 1e-12);
+  EXPECT_NEAR(normal, -push.dot(n), 1e-9 * rig.weight);
+  EXPECT_NEAR(shear, push.dot(downhill), 1e-9 * rig.weight);
+  EXPECT_NEAR(force_z, push.z(), 1e-9 * rig.weight);
+  // The sphere pushes the wall down and drags it downhill: W sin(tilt), up to its slow creep.
+  EXPECT_NEAR(force_z, -rig.weight, 1e-2 * rig.weight);
+  EXPECT_NEAR(shear, rig.weight * std::sin(tilt), 2e-2 * rig.weight);
+  // Only the middle band holds the contact (the sphere sits at the plate's centre).
+  EXPECT_GT(bands[2].normal_Pa, 0.0);
+  EXPECT_EQ(bands[1].normal_Pa, 0.0);
+  EXPECT_EQ(bands[3].normal_Pa, 0.0);
+  EXPECT_THROW(WallBandProfile(rig.sim, rig.wall, {0.0}), std::invalid_argument);
+  EXPECT_THROW(WallBandProfile(rig.sim, rig.wall, {0.0, 0.0}), std::invalid_argument);
+}
+
+TEST(BedSurface, MeanOfTheHighestBodyPerCell) {
+  Simulation sim(small_box_settings(1e-4, 0.3));
+  const int m = sim.add_material({"bean", 1200.0, 5e7, 0.25});
+  sim.set_interaction(m, m, {0.5, 0.3, 0.0});
+  const int shape = sim.add_shape(make_sphere_shape(0.01, 1200.0, m));
+  // Two cells of 0.05 m: the first holds bodies at 0.10 and 0.12, the second one at 0.20; one body
+  // below the cut-off height is ignored.
+  for (const Vec3& x : {Vec3(0.01, 0.01, 0.10), Vec3(0.03, 0.02, 0.12), Vec3(0.07, 0.01, 0.20),
+                        Vec3(0.01, 0.07, -0.05)})
+    sim.add_body(shape, x);
+  EXPECT_NEAR(bed_surface_height_m(sim, 0.05), 0.5 * (0.125 + 0.205), 1e-12);
+  EXPECT_NEAR(bed_surface_height_m(sim, 0.05, 0.15), 0.205, 1e-12);
+  EXPECT_THROW(bed_surface_height_m(sim, 0.0), std::invalid_argument);
+}
+
 TEST(MarkerLayer, VelocitiesAndMassFlowIndexOfAKnownMotion) {
   // No gravity, no contacts: spheres drift down at set speeds, faster at the axis than at the wall.
   SimulationSettings settings = small_box_settings(1e-4, 0.3);

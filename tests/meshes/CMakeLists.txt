@@ -1,7 +1,8 @@
 add_executable(test_meshes
   test_silo_geometry.cpp
   test_wall_mesh.cpp
-  test_stl_io.cpp)
+  test_stl_io.cpp
+  test_gmsh_io.cpp)
 target_link_libraries(test_meshes PRIVATE silo_geometry GTest::gtest_main silo_warnings
   silo_sanitizers)
 # The committed reference meshes, checked against the generator.

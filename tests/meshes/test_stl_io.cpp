@@ -89,7 +89,8 @@ TEST_F(StlFiles, BinaryRoundTripOfTheWallMesh) {
     silo::dem::write_stl(mesh, path("wall.stl"));
     const SurfaceTriangulation read = silo::dem::read_stl(path("wall.stl"));
     expect_same_surface(mesh, read, g.top_z_m());
-    EXPECT_TRUE(read.region.empty());  // STL carries no region tags
+    EXPECT_TRUE(read.region.empty());  // binary STL carries no region tags
+    EXPECT_TRUE(read.region_names.empty());
   }
 }
 
@@ -208,6 +209,66 @@ TEST_F(StlFiles, DegenerateBinaryTrianglesAreDropped) {
   EXPECT_EQ(read.vertices[second[2]], Eigen::Vector3d(0, 0, 1));
 }
 
+/// One ASCII facet (normal left zero: the vertex order rules).
+std::string ascii_facet(const std::string& a, const std::string& b, const std::string& c) {
+  return "  facet normal 0 0 0\n    outer loop\n      vertex " + a + "\n      vertex " + b +
+         "\n      vertex " + c + "\n    endloop\n  endfacet\n";
+}
+
+TEST_F(StlFiles, AsciiSolidsAreNamedRegions) {
+  // Three solids: "barrel" (two facets), "hopper" (a good facet and a degenerate one, dropped), then
+  // "barrel" again (shares the first region). The solids share corners, which are welded across them.
+  const std::string text = "solid barrel\n" + ascii_facet("0 0 1", "1 0 1", "1 1 1") +
+                           ascii_facet("0 0 1", "1 1 1", "0 1 1") + "endsolid barrel\n" + "solid hopper\n" +
+                           ascii_facet("0 0 0", "1 0 0", "1 0 0") + ascii_facet("0 0 0", "1 0 1", "0 0 1") +
+                           "endsolid hopper\n" + "SOLID barrel\n" + ascii_facet("0 1 1", "1 1 1", "1 1 2") +
+                           "endsolid\n";
+  const SurfaceTriangulation s = silo::dem::read_stl(write_text("regions.stl", text), 0.5);
+  ASSERT_EQ(s.triangles.size(), 4u);
+  ASSERT_EQ(s.region.size(), 4u);
+  EXPECT_EQ(s.region_names, (std::vector<std::string>{"barrel", "hopper"}));
+  EXPECT_EQ(s.region, (std::vector<int>{0, 0, 1, 0}));
+  // The hopper facet (the degenerate one before it dropped) kept its corners, scaled by 0.5.
+  EXPECT_EQ(s.vertices[s.triangles[2][1]], Eigen::Vector3d(0.5, 0, 0.5));
+  EXPECT_EQ(s.vertices[s.triangles[2][2]], Eigen::Vector3d(0, 0, 0.5));
+  // Corner (0 0 1) is shared by the barrel and hopper facets; (1 1 2) only by the last one.
+  EXPECT_EQ(s.triangles[0][0], s.triangles[2][2]);
+  EXPECT_EQ(s.vertices.size(), 6u);  // (1 0 0) was only in the dropped facet
+}
+
+TEST_F(StlFiles, NamelessAsciiSolidsAreUntagged) {
+  // One unnamed solid: untagged.
+  const std::string one = "solid\n" + ascii_facet("0 0 0", "1 0 0", "0 1 0") + "endsolid\n";
+  SurfaceTriangulation s = silo::dem::read_stl(write_text("one.stl", one));
+  EXPECT_EQ(s.triangles.size(), 1u);
+  EXPECT_TRUE(s.region.empty());
+  EXPECT_TRUE(s.region_names.empty());
+  // Two unnamed solids: still untagged, one surface.
+  s = silo::dem::read_stl(write_text("two.stl", one + one));
+  EXPECT_EQ(s.triangles.size(), 2u);
+  EXPECT_TRUE(s.region.empty());
+  EXPECT_TRUE(s.region_names.empty());
+  // A single named solid is an exporter's label, not a region: untagged.
+  const std::string named = "solid  my   wall\n" + ascii_facet("0 0 0", "1 0 0", "0 1 0") + "endsolid my wall\n";
+  s = silo::dem::read_stl(write_text("named.stl", named));
+  EXPECT_TRUE(s.region.empty());
+  EXPECT_TRUE(s.region_names.empty());
+  // Two solids of that one name: still one label, untagged.
+  s = silo::dem::read_stl(write_text("named_twice.stl", named + named));
+  EXPECT_EQ(s.triangles.size(), 2u);
+  EXPECT_TRUE(s.region.empty());
+  // Beside another solid it is a region; several words are joined by single spaces.
+  s = silo::dem::read_stl(write_text(
+      "named_and_gate.stl", named + "solid gate\n" + ascii_facet("0 0 1", "1 0 1", "0 1 1") + "endsolid gate\n"));
+  EXPECT_EQ(s.region_names, (std::vector<std::string>{"my wall", "gate"}));
+  EXPECT_EQ(s.region, (std::vector<int>{0, 1}));
+  // An unnamed solid among named ones is the region "".
+  s = silo::dem::read_stl(write_text(
+      "mixed.stl", one + "solid gate\n" + ascii_facet("0 0 1", "1 0 1", "0 1 1") + "endsolid gate\n"));
+  EXPECT_EQ(s.region_names, (std::vector<std::string>{"", "gate"}));
+  EXPECT_EQ(s.region, (std::vector<int>{0, 1}));
+}
+
 void expect_error_mentions(const std::string& file, const std::string& where) {
   try {
     silo::dem::read_stl(file);
@@ -267,8 +328,21 @@ TEST(ReferenceMeshes, CommittedFilesMatchTheGenerator) {
     const std::string file = std::string(SILO_REFERENCE_MESH_DIR) + "/silo_d" + std::to_string(d_mm) + ".stl";
     ASSERT_TRUE(fs::exists(file)) << file
                                   << " missing: run build/meshes/generate_reference_meshes meshes/reference";
-    expect_same_surface(silo::geometry::generate_wall_mesh(g, {64, 0.0}), silo::dem::read_stl(file),
-                        g.top_z_m());
+    const SurfaceTriangulation generated = silo::geometry::generate_wall_mesh(g, {64, 0.0});
+    expect_same_surface(generated, silo::dem::read_stl(file), g.top_z_m());
+
+    // The Gmsh file holds the same surface exactly, with its regions as physical groups.
+    const std::string msh = std::string(SILO_REFERENCE_MESH_DIR) + "/silo_d" + std::to_string(d_mm) + ".msh";
+    ASSERT_TRUE(fs::exists(msh)) << msh
+                                 << " missing: run build/meshes/generate_reference_meshes meshes/reference";
+    const SurfaceTriangulation read = silo::dem::read_gmsh(msh);
+    ASSERT_EQ(read.vertices.size(), generated.vertices.size()) << msh;
+    for (std::size_t v = 0; v < generated.vertices.size(); ++v) {
+      ASSERT_EQ(read.vertices[v], generated.vertices[v]) << msh << ": vertex " << v;
+    }
+    EXPECT_EQ(read.triangles, generated.triangles) << msh;
+    EXPECT_EQ(read.region, generated.region) << msh;
+    EXPECT_EQ(read.region_names, (std::vector<std::string>{"barrel", "hopper"})) << msh;
   }
 }
 

@@ -10,6 +10,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -205,6 +206,10 @@ TEST(WallMesh, TransitionRingIsSharedAndRegionsMatchHeights) {
     const SurfaceTriangulation m = silo::geometry::generate_wall_mesh(g, {N, 0.0});
     const double z_t = g.transition_z_m();
     ASSERT_EQ(m.region.size(), m.triangles.size());
+    // The names follow WallRegion: region_names[region[t]] is the triangle's region.
+    ASSERT_EQ(m.region_names.size(), 2u);
+    EXPECT_EQ(m.region_names[static_cast<std::size_t>(WallRegion::barrel)], "barrel");
+    EXPECT_EQ(m.region_names[static_cast<std::size_t>(WallRegion::hopper)], "hopper");
 
     std::set<std::uint32_t> ring;
     for (std::uint32_t v = 0; v < m.vertices.size(); ++v) {

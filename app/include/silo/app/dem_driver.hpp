@@ -19,9 +19,10 @@ struct DemRunOptions {
   std::string command_line;
 };
 
-/// The silo's geometry as the case describes it (the hopper angle converted to the to-horizontal
-/// convention).
-geometry::SiloGeometry silo_geometry(const CaseParameters& params);
+/// The DEM wall surface of the case: generated from the geometry, or read from the deck's wall mesh
+/// file (STL or Gmsh), with its wall regions (assign_wall_regions). The case is already checked, so a
+/// file that fails here changed since.
+dem::SurfaceTriangulation wall_surface(const CaseParameters& params);
 
 /// A ready DEM system for the case: materials (with the stiffness reduction, if any), the bean
 /// shape, the wall mesh and the closed gate. Everything that can fail on input fails here, before

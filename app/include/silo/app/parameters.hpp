@@ -12,6 +12,8 @@
 // nest. Entries a deck leaves out keep the defaults below.
 #pragma once
 
+#include "silo/geometry/silo_geometry.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <ostream>
@@ -123,6 +125,7 @@ struct OutputParameters {              // subsection Output
   double load_cell_interval_s = 0.01;  // Load cell interval (sampling of the discharged mass; > 0)
   double sensor_interval_s = 0.01;     // Sensor interval (averaging of the wall sensors A-E; > 0)
   double wall_load_window_s = 0.1;     // Wall load window (impulse windows for the wall model; > 0)
+  double profile_band_height_m = 0.02; // Profile band height (settled wall pressure profile; > 0)
 };
 
 struct ShellModelParameters {                // subsection Shell model
@@ -173,6 +176,10 @@ CaseParameters parse_case_file(const std::string& path);
 
 /// Parses and checks deck text; `name` stands for the file in error messages and in `source`.
 CaseParameters parse_case_text(const std::string& text, const std::string& name);
+
+/// The silo's geometry as the case describes it (the hopper angle converted to the to-horizontal
+/// convention).
+geometry::SiloGeometry silo_geometry(const CaseParameters& params);
 
 /// Writes the full documented template (every entry, its default, pattern and documentation),
 /// in declaration order after a short comment header; it parses back to the defaults.

@@ -1,6 +1,7 @@
-// The rig's instruments on a DEM system: wall pressure gauges over patches of wall triangles and the
-// marker layer whose descent gives the mass flow index. Generic: which triangles form a sensor
-// patch, and where the marker layer lies, the caller decides from the silo geometry.
+// The rig's instruments on a DEM system: wall pressure gauges over patches of wall triangles, the
+// wall pressure profile over bands of height, the bed's free surface, and the marker layer whose
+// descent gives the mass flow index. Generic: which triangles form a sensor patch, where the bands
+// and the marker layer lie, the caller decides from the silo geometry.
 #pragma once
 
 #include "silo/dem/simulation.hpp"
@@ -45,6 +46,42 @@ private:
   std::vector<Vec3> last_impulse_;  ///< per triangle, at the start of the interval
   double last_time_s_ = 0.0;
 };
+
+/// The wall pressure profile of one mesh wall: the mean normal traction and the mean wall friction
+/// along the meridian (downwards positive) over bands of height, averaged over an interval of
+/// simulated time. Like the gauge, it reads the exact wall impulses. A triangle belongs to the band
+/// that holds its centroid; triangles outside every band are left out.
+class WallBandProfile {
+public:
+  /// `band_edges_m`: increasing heights z_0 < z_1 < ... < z_n of n bands. Throws
+  /// std::invalid_argument for fewer than two edges or edges that do not increase.
+  WallBandProfile(const Simulation& sim, int wall, std::vector<double> band_edges_m);
+
+  struct Band {
+    double z_bottom_m = 0.0, z_top_m = 0.0;
+    double area_m2 = 0.0;         ///< wall area of the band's triangles
+    double normal_Pa = 0.0;       ///< mean normal traction, outwards positive (the wall pressure)
+    double shear_down_Pa = 0.0;   ///< mean friction traction along the wall's downward meridian
+    double force_z_N = 0.0;       ///< mean vertical force on the band's triangles (up positive)
+  };
+
+  /// Starts the averaging interval at the simulation's current impulse sums.
+  void start(const Simulation& sim);
+  /// The bands' mean loads since start(); an empty interval gives zero loads.
+  std::vector<Band> read(const Simulation& sim) const;
+
+private:
+  int wall_;
+  std::vector<double> edges_;
+  std::vector<int> band_of_triangle_;  ///< -1: in no band
+  std::vector<Vec3> start_impulse_;    ///< per triangle
+  double start_time_s_ = 0.0;
+};
+
+/// Height of a bed's free surface: the mean, over the cells of a square grid of side `cell_m` over
+/// the cross-section, of the highest point (centre + bounding radius) of the bodies in the cell.
+/// Bodies below `z_min_m` are ignored (those that left the silo). Zero with no body.
+double bed_surface_height_m(const Simulation& sim, double cell_m, double z_min_m = 0.0);
 
 /// The marker layer: the bodies whose centre lies within a band of heights when it is tagged, split
 /// by where they are in the cross-section: within one diameter of the wall, and within one diameter

@@ -29,7 +29,8 @@ struct WallMeshResolution {
 ///
 /// Triangles are ordered counter-clockwise seen from the inside, so their right-hand normals point
 /// into the silo, towards the axis (the side the material is on). `region` holds 0 (barrel) or
-/// 1 (hopper) per triangle, as WallRegion.
+/// 1 (hopper) per triangle, as WallRegion, and `region_names` is {"barrel", "hopper"} (indexed the
+/// same way).
 ///
 /// Vertex layout: ring k (k = 0 at the orifice, counted upwards) holds vertices k N .. k N + N - 1,
 /// vertex k N + j at angle theta_j.
@@ -38,6 +39,15 @@ struct WallMeshResolution {
 /// max_meridional_edge_m.
 silo::dem::SurfaceTriangulation generate_wall_mesh(const SiloGeometry& geometry,
                                                    const WallMeshResolution& resolution = {});
+
+/// Gives an external wall surface (read_wall_surface) the wall identity of a generated one: after
+/// the call, `region` holds WallRegion values (0 barrel, 1 hopper) and `region_names` is
+/// {"barrel", "hopper"}. A tagged surface keeps its tags, by name: the names must be "barrel" or
+/// "hopper" (any case); an untagged one is tagged from the geometry, each triangle by
+/// locate_on_wall of its centroid. Returns how many tagged triangles lie, by the geometry, in the
+/// other region (0 for an untagged surface): a mesh that does not fit the described silo shows here.
+/// Throws std::invalid_argument naming an unknown region.
+std::size_t assign_wall_regions(silo::dem::SurfaceTriangulation& surface, const SiloGeometry& geometry);
 
 /// The gate under the orifice: a flat square plate of side 1.5 x orifice diameter centred on the axis
 /// at height z, as two triangles with normal +z (towards the material above it). Untagged (empty
