@@ -32,8 +32,9 @@ def deck(m, orifice_mm, row, quick=False):
         "  # as the study modelled them; length, width and thickness are used by a clump only.")
     stiffness_note = (
         f"# Measured E = {row['youngs_MPa']} MPa is above 5e7 Pa: reduced to 5e7 (Rayleigh step 1.02e-4 s at\n"
-        "  # 12 %; the flow rate moved under 1 % in LIGGGHTS runs). Wall pressures must be shown not to depend\n"
-        "  # on it before they are reported (bench: the stiffness check)."
+        "  # 12 %; the flow rate moves under 1.5 % from 1e7 to 2.5e8, bench/run-stiffness-check). The static\n"
+        "  # wall pressures do depend on it (sensor B +24 % from 5e7 to 2.5e8, results/bench/stiffness_check.txt):\n"
+        "  # a lower bound here, not a result."
         if reduced else
         f"# Measured E = {row['youngs_MPa']} MPa is already below 5e7 Pa: used as measured (0 = no reduction).")
     fill = ("  # Quick preset: 1500 beans (about 0.46 kg) instead of the study's 7 kg, so a run takes about a\n"
