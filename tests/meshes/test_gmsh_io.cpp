@@ -1,5 +1,7 @@
 // Gmsh MSH input and output (dem/src/gmsh_io.cpp): round trips of generated walls, hand-written MSH 4.1
 // and 2.2 files, the errors, and read_wall_surface's choice of reader.
+#include "mesh_file_test.hpp"
+
 #include "silo/dem/surface_triangulation.hpp"
 #include "silo/geometry/silo_geometry.hpp"
 #include "silo/geometry/wall_mesh.hpp"
@@ -12,7 +14,6 @@
 #include <filesystem>
 #include <fstream>
 #include <initializer_list>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -25,36 +26,7 @@ using silo::dem::SurfaceTriangulation;
 using silo::geometry::SiloGeometry;
 using Triangles = std::vector<std::array<std::uint32_t, 3>>;
 
-/// A fresh directory per test (tests may run in parallel under ctest -j), removed afterwards.
-class GmshFiles : public ::testing::Test {
-protected:
-  void SetUp() override {
-    std::random_device seed;
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    directory_ = fs::temp_directory_path() /
-                 ("silo_test_gmsh_" + std::string(info->name()) + "_" + std::to_string(seed()));
-    fs::create_directories(directory_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(directory_, ignored);
-  }
-  std::string path(const std::string& name) const { return (directory_ / name).string(); }
-  std::string write_text(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name), std::ios::binary) << text;
-    return path(name);
-  }
-
-private:
-  fs::path directory_;
-};
-
-std::string read_text(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+class GmshFiles : public silo::testing::MeshFileTest {};
 
 /// Equal bit for bit (so -0.0 differs from 0.0).
 bool same_bits(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
@@ -106,7 +78,7 @@ TEST_F(GmshFiles, WrittenFileIsMsh41WithOnePhysicalSurfacePerRegion) {
   SiloGeometry g;
   const SurfaceTriangulation mesh = silo::geometry::generate_wall_mesh(g, {8, 0.0});
   silo::dem::write_gmsh(mesh, path("wall.msh"));
-  const std::string text = read_text(path("wall.msh"));
+  const std::string text = silo::testing::read_file_bytes(path("wall.msh"));
   EXPECT_EQ(text.rfind("$MeshFormat\n4.1 0 8\n$EndMeshFormat\n", 0), 0u);
   EXPECT_NE(text.find("$PhysicalNames\n2\n2 1 \"barrel\"\n2 2 \"hopper\"\n$EndPhysicalNames\n"),
             std::string::npos);
@@ -149,7 +121,7 @@ TEST_F(GmshFiles, UntaggedSurfaceRoundTripsUntagged) {
   const SurfaceTriangulation gate = silo::geometry::generate_gate_mesh(g, -0.001);
   ASSERT_TRUE(gate.region.empty());
   silo::dem::write_gmsh(gate, path("gate.msh"));
-  EXPECT_EQ(read_text(path("gate.msh")).find("$PhysicalNames"), std::string::npos);
+  EXPECT_EQ(silo::testing::read_file_bytes(path("gate.msh")).find("$PhysicalNames"), std::string::npos);
   const SurfaceTriangulation read = silo::dem::read_gmsh(path("gate.msh"));
   expect_identical(gate, read);
   EXPECT_TRUE(read.region_names.empty());

@@ -1,4 +1,6 @@
 // STL input and output (dem/src/stl_io.cpp) on generated silo walls and on hand-written files.
+#include "mesh_file_test.hpp"
+
 #include "silo/dem/surface_triangulation.hpp"
 #include "silo/geometry/silo_geometry.hpp"
 #include "silo/geometry/wall_mesh.hpp"
@@ -12,7 +14,6 @@
 #include <fstream>
 #include <limits>
 #include <map>
-#include <random>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -24,36 +25,7 @@ namespace fs = std::filesystem;
 using silo::dem::SurfaceTriangulation;
 using silo::geometry::SiloGeometry;
 
-/// A fresh directory per test (tests may run in parallel under ctest -j), removed afterwards.
-class StlFiles : public ::testing::Test {
-protected:
-  void SetUp() override {
-    std::random_device seed;
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    directory_ = fs::temp_directory_path() /
-                 ("silo_test_stl_" + std::string(info->name()) + "_" + std::to_string(seed()));
-    fs::create_directories(directory_);
-  }
-  void TearDown() override {
-    std::error_code ignored;
-    fs::remove_all(directory_, ignored);
-  }
-  std::string path(const std::string& name) const { return (directory_ / name).string(); }
-  std::string write_text(const std::string& name, const std::string& text) const {
-    std::ofstream(path(name), std::ios::binary) << text;
-    return path(name);
-  }
-
-private:
-  fs::path directory_;
-};
-
-std::string read_bytes(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
-}
+class StlFiles : public silo::testing::MeshFileTest {};
 
 /// Expects `read` to hold the triangles of `original` in the same order and orientation, with
 /// corners equal to float precision, and shared vertices still shared: the map from original to read
@@ -99,7 +71,7 @@ TEST_F(StlFiles, BinaryLayoutIsFloat32LittleEndianWithUnitNormals) {
   square.vertices = {{0, 0, 0}, {2, 0, 0}, {2, 2, 0}, {0, 2, 0}};
   square.triangles = {{0, 1, 2}, {0, 2, 3}};
   silo::dem::write_stl(square, path("square.stl"), "test header");
-  const std::string file_bytes = read_bytes(path("square.stl"));
+  const std::string file_bytes = silo::testing::read_file_bytes(path("square.stl"));
   const std::vector<unsigned char> bytes(file_bytes.begin(), file_bytes.end());
   ASSERT_EQ(bytes.size(), 84u + 50u * 2u);
   EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 11), "test header");
@@ -307,7 +279,7 @@ TEST_F(StlFiles, TruncatedBinaryNamesTheFile) {
   s.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   s.triangles = {{0, 1, 2}, {0, 1, 2}};
   silo::dem::write_stl(s, path("whole.stl"), "binary");
-  std::string bytes = read_bytes(path("whole.stl"));
+  std::string bytes = silo::testing::read_file_bytes(path("whole.stl"));
   bytes.resize(bytes.size() - 7);  // cut into the last record
   const std::string file = write_text("cut.stl", bytes);
   expect_error_mentions(file, file);
