@@ -362,8 +362,8 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
       rest_start_impulse = total_wall_impulse(s);
       rest_start_s = s.time_s();
     }
-    if (phase == dem::DischargePhase::discharge && rest_profile) record_rest(s);
     if (phase == dem::DischargePhase::discharge) {
+      if (rest_profile) record_rest(s);
       // The marker layer: the beans at half the fill height, tagged as the gate opens.
       double top = 0.0;
       for (std::size_t b = 0; b < s.num_bodies(); ++b) top = std::max(top, s.body_position(b).z());
