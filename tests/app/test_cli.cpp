@@ -215,8 +215,11 @@ TEST_F(SiloCli, AGmshWallMeshWithNamedRegionsRunsAsTheGeneratedWall) {
   const Result r = run("dem " + write_reference_case(dir_, "file.prm", msh).string() + " --out " +
                        (dir_ / "file").string());
   ASSERT_EQ(r.exit_code, 0) << r.output;
-  for (const char* output : {"mass.csv", "wall_sensors.csv", "wall_elements.csv", "rest_wall_profile.csv"})
-    EXPECT_EQ(read_rows(dir_ / "generated" / "dem" / output), read_rows(dir_ / "file" / "dem" / output)) << output;
+  for (const char* output : {"mass.csv", "wall_sensors.csv", "wall_elements.csv", "rest_wall_profile.csv"}) {
+    const auto rows = read_rows(dir_ / "file" / "dem" / output);
+    EXPECT_FALSE(rows.empty()) << output;  // equal because both were written, not because both are missing
+    EXPECT_EQ(read_rows(dir_ / "generated" / "dem" / output), rows) << output;
+  }
   // Both regions are there, the hopper below the transition (z_t = 0.0785 m) and the barrel above.
   int barrel = 0, hopper = 0;
   for (const auto& e : read_rows(dir_ / "file" / "dem" / "wall_elements.csv")) {
