@@ -163,7 +163,7 @@ void Simulation::compute_forces_with() {
     const double r = sphere_radius_[s];
     const std::uint32_t body = sphere_body_[s];
 
-    // Touching triangle features.
+    // Touching triangle features, then touching planes.
     TriangleTouch touch[max_touching_triangles];
     int touching = 0;
     for (std::uint32_t q = candidate_start_[s]; q < candidate_start_[s + 1]; ++q) {
@@ -203,6 +203,37 @@ void Simulation::compute_forces_with() {
           c.feature_vertices = {tri[cp.index], tri[cp.index]};
           break;
       }
+    }
+    // Analytic planes (one-sided: they push towards their normal) join the list as features of
+    // their own wall id, -1 - plane index, so that every history lookup below happens before any
+    // slot of this sphere is rewritten.
+    for (std::size_t ip = 0; ip < planes_.size(); ++ip) {
+      const PlaneWall& plane = planes_[ip];
+      if (!plane.enabled) continue;
+      const double distance = (x - plane.point_m).dot(plane.normal);
+      if (distance >= r || distance <= -r) continue;
+      if (touching == max_touching_triangles) {
+        ++dropped;
+        continue;
+      }
+      TriangleTouch& c = touch[touching++];
+      c.element = plane_element(static_cast<int>(ip));
+      c.wall = static_cast<std::int32_t>(-1 - static_cast<std::int32_t>(ip));
+      c.feature = plane_feature;
+      c.feature_key = static_cast<std::uint32_t>(ip);
+      c.feature_vertices = {0, 0};
+      c.point = x - distance * plane.normal;
+      c.normal = plane.normal;
+      c.distance = distance;
+      c.keep = true;
+    }
+    // Most spheres of a bed touch no wall: they leave here, before the per-contact scratch
+    // arrays below are initialised (that set-up cost as much as the whole pair loop).
+    if (touching == 0) {
+      wall_slot_count_[s] = 0;
+      sphere_force_[s] = f;
+      sphere_torque_[s] = t;
+      continue;
     }
     // One contact per touched surface feature (Hu et al.-style rules):
     //  - an edge touched through two triangles, or a vertex through several, counts once;
@@ -259,8 +290,7 @@ void Simulation::compute_forces_with() {
     // mesh with a nearly equal normal (a sphere sliding from one triangle onto the next).
     const std::size_t base = s * slots;
     const int old_count = wall_slot_count_[s];
-    WallContactSlot old_slots[slots];
-    for (int j = 0; j < old_count; ++j) old_slots[j] = wall_slots_[base + j];
+    const WallContactSlot* old_slots = &wall_slots_[base];  // read before any slot is rewritten
     bool old_used[slots] = {};
     auto take_history = [&](std::int32_t wall, std::uint8_t feature, std::uint32_t key, const Vec3& n,
                             bool exact) -> ContactHistory {
@@ -334,25 +364,21 @@ void Simulation::compute_forces_with() {
     }
     for (int i = 0; i < touching; ++i) {
       if (!touch[i].keep) continue;
-      const TriangleMeshWall& wall = walls_[touch[i].wall];
+      Vec3 wall_velocity;
+      int wall_material;
+      if (touch[i].wall >= 0) {
+        wall_velocity = walls_[touch[i].wall].velocity();
+        wall_material = walls_[touch[i].wall].material();
+      } else {
+        const PlaneWall& plane = planes_[-1 - touch[i].wall];
+        wall_velocity = plane.velocity;
+        wall_material = plane.material;
+      }
       add_wall_contact(touch[i].element, touch[i].wall, touch[i].feature, touch[i].feature_key,
-                       touch[i].normal, touch[i].distance, touch[i].point, wall.velocity(), wall.material(),
+                       touch[i].normal, touch[i].distance, touch[i].point, wall_velocity, wall_material,
                        touch_history[i]);
     }
 
-    // Analytic planes (one-sided: they push towards their normal).
-    for (std::size_t ip = 0; ip < planes_.size(); ++ip) {
-      const PlaneWall& plane = planes_[ip];
-      if (!plane.enabled) continue;
-      const double distance = (x - plane.point_m).dot(plane.normal);
-      if (distance >= r || distance <= -r) continue;
-      const auto wall = static_cast<std::int32_t>(-1 - static_cast<std::int32_t>(ip));
-      const ContactHistory h =
-          take_history(wall, plane_feature, static_cast<std::uint32_t>(ip), plane.normal, true);
-      add_wall_contact(plane_element(static_cast<int>(ip)), wall, plane_feature,
-                       static_cast<std::uint32_t>(ip), plane.normal, distance, x - distance * plane.normal,
-                       plane.velocity, plane.material, h);
-    }
     wall_slot_count_[s] = static_cast<std::uint8_t>(count);
     sphere_force_[s] = f;
     sphere_torque_[s] = t;
