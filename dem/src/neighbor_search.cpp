@@ -44,6 +44,7 @@ void Simulation::setup_grid() {
     cell_size_[d] = extent / cells_[d];
     inverse_cell_size_[d] = 1.0 / cell_size_[d];
   }
+  walls_binned_ = false;
   grid_ready_ = true;
 }
 
@@ -263,6 +264,11 @@ void Simulation::build_pair_groups() {
 }
 
 void Simulation::bin_wall_triangles() {
+  std::vector<std::uint64_t> revision(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) revision[w] = walls_[w].revision();
+  if (walls_binned_ && revision == binned_wall_revision_) return;
+  walls_binned_ = true;
+  binned_wall_revision_ = std::move(revision);
   const std::size_t ncells = static_cast<std::size_t>(cells_[0]) * cells_[1] * cells_[2];
   cell_triangle_start_.assign(ncells + 1, 0);
   cell_triangles_.clear();
@@ -325,6 +331,8 @@ void Simulation::build_wall_candidates() {
         const std::uint32_t e = cell_triangles_[q];
         const TriangleMeshWall& w = walls_[element_wall_[e]];
         const auto& tri = w.triangle(element_triangle_[e]);
+        const double plane_distance = (x - w.vertices()[tri[0]]).dot(w.face_normal(element_triangle_[e]));
+        if (std::abs(plane_distance) >= reach * (1.0 + 1e-12)) continue;  // its plane is out of reach
         const ClosestPoint cp =
             closest_point_on_triangle(x, w.vertices()[tri[0]], w.vertices()[tri[1]], w.vertices()[tri[2]]);
         if ((cp.point - x).squaredNorm() < reach * reach) {

@@ -92,6 +92,7 @@ int Simulation::add_wall(TriangleMeshWall wall) {
   wall_impulse_.assign(num_wall_elements(), WallImpulse{});
   wall_force_.assign(num_wall_elements(), Vec3::Zero());
   for (auto& count : wall_slot_count_) count = 0;  // element numbering changed
+  walls_binned_ = false;
   lists_valid_ = false;
   return static_cast<int>(walls_.size() - 1);
 }

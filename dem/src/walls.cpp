@@ -89,6 +89,7 @@ Vec3 TriangleMeshWall::centroid(std::size_t t) const {
 
 void TriangleMeshWall::translate(const Vec3& displacement) {
   for (auto& v : vertices_) v += displacement;
+  ++revision_;
 }
 
 }  // namespace silo::dem

@@ -284,6 +284,10 @@ private:
 
   // Wall triangles binned on the same grid, and per-sphere candidate triangles.
   std::vector<std::uint32_t> cell_triangle_start_, cell_triangles_;
+  // Revision of each mesh when the triangles were binned on this grid. The barrel and hopper
+  // never move, so most rebuilds reuse the binning.
+  bool walls_binned_ = false;
+  std::vector<std::uint64_t> binned_wall_revision_;
   std::vector<std::uint32_t> candidate_start_, candidate_element_;
   std::vector<std::uint32_t> element_wall_;      // mesh index of each triangle element
   std::vector<std::uint32_t> element_triangle_;  // triangle index within its mesh

@@ -53,7 +53,13 @@ public:
   void translate(const Vec3& displacement);
 
   bool enabled() const { return enabled_; }
-  void set_enabled(bool on) { enabled_ = on; }
+  void set_enabled(bool on) {
+    if (on != enabled_) ++revision_;
+    enabled_ = on;
+  }
+  /// Changes whenever the wall moves or is switched on or off: what the neighbour search binned
+  /// is still valid while the revision is the same.
+  std::uint64_t revision() const { return revision_; }
 
 private:
   std::string name_;
@@ -67,6 +73,7 @@ private:
   std::size_t num_edges_ = 0;
   Vec3 velocity_ = Vec3::Zero();
   bool enabled_ = true;
+  std::uint64_t revision_ = 0;
 };
 
 /// An infinite plane wall; particles on the side the normal points to are in contact when their
