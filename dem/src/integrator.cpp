@@ -48,7 +48,11 @@ void Simulation::drift(double dt) {
   }
 
   double wall_step = 0.0;
-  for (auto& w : walls_) {
+  for (std::size_t iw = 0; iw < walls_.size(); ++iw) {
+    TriangleMeshWall& w = walls_[iw];
+    // A mesh switched on since the lists were built has no candidates yet (one switched off
+    // keeps its candidates until the next rebuild; the force loop skips them).
+    if (w.enabled() && iw < wall_enabled_at_build_.size() && !wall_enabled_at_build_[iw]) lists_valid_ = false;
     if (w.velocity().squaredNorm() > 0.0) {
       w.translate(dt * w.velocity());
       wall_step = std::max(wall_step, dt * w.velocity().norm());

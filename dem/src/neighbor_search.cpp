@@ -80,6 +80,8 @@ void Simulation::rebuild_neighbor_lists() {
   build_wall_candidates();
   sphere_position_at_build_ = sphere_position_;
   wall_displacement_since_build_ = 0.0;
+  wall_enabled_at_build_.resize(walls_.size());
+  for (std::size_t w = 0; w < walls_.size(); ++w) wall_enabled_at_build_[w] = walls_[w].enabled();
   history_saved_ = false;
   lists_valid_ = true;
   ++stats_.rebuilds;

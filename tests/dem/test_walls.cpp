@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <random>
 
 namespace silo::dem {
@@ -170,6 +171,46 @@ TEST(MovingWall, SphereOnABeltEndsRollingAtTwoSeventhsOfTheBeltSpeed) {
   sim.add_body(sim.add_shape(make_sphere_shape(2 * r, 1200.0, m)), Vec3(0, 0, r - 2e-6));
   sim.run_steps(15000);  // 0.3 s, ten times the slip time V / (3.5 mu g)
   EXPECT_NEAR(sim.body_velocity(0).x(), 2.0 / 7.0 * belt_speed, 0.01 * 2.0 / 7.0 * belt_speed);
+}
+
+TEST(MovingWall, AMeshIsFoundWhereItHasMovedToAndOnceItIsSwitchedOn) {
+  // The neighbour search bins a mesh's triangles once and reuses the binning while the mesh
+  // neither moves nor is switched on or off: a plate rising into a sphere far above its first
+  // place (several cells) must push it, and a plate switched on under a sphere must hold it.
+  const double r = 0.004;
+  auto make = [&](Vec3 gravity, bool plate_on, Vec3 plate_velocity) {
+    auto settings = small_box_settings(2e-5, 0.2);
+    settings.gravity_m_s2 = gravity;
+    auto sim = std::make_unique<Simulation>(settings);
+    const int m = sim->add_material({"bean", 1200.0, 5e7, 0.25});
+    const int w = sim->add_material(acrylic());
+    sim->set_interaction(m, m, {0.5, 0.3, 0.0});
+    sim->set_interaction(m, w, {0.5, 0.3, 0.0});
+    TriangleMeshWall plate("plate", testing::flat_square(0.08, 4), w);
+    plate.set_velocity(plate_velocity);
+    plate.set_enabled(plate_on);
+    sim->add_wall(std::move(plate));
+    return sim;
+  };
+  {
+    auto sim = make(Vec3::Zero(), true, Vec3(0, 0, 0.5));
+    sim->add_body(sim->add_shape(make_sphere_shape(2 * r, 1200.0, 0)), Vec3(0, 0, 0.06));
+    sim->run_steps(6000);  // 0.12 s: the plate reaches the sphere's bottom after 0.112 s
+    EXPECT_GT(sim->body_velocity(0).z(), 0.4);  // pushed up ahead of the plate
+    EXPECT_GT(sim->body_position(0).z(), 0.06 - 1e-9);
+  }
+  {
+    // At its resting overlap on a plate that is off: it falls (0.2 um in 10 steps, far less than
+    // the skin, so nothing else would rebuild the lists), then the plate is switched on and must
+    // catch it at once; found only after a fall of half the skin (1.6 mm), it would be shot up.
+    auto sim = make(Vec3(0, 0, -9.81), false, Vec3::Zero());
+    sim->add_body(sim->add_shape(make_sphere_shape(2 * r, 1200.0, 0)), Vec3(0, 0, r - 2e-6));
+    sim->run_steps(10);
+    sim->wall(0).set_enabled(true);
+    sim->run_steps(5000);
+    EXPECT_NEAR(sim->body_position(0).z(), r, 1e-4);
+    EXPECT_LT(std::abs(sim->body_velocity(0).z()), 0.01);
+  }
 }
 
 TEST(WallImpulse, RestingSphereBooksItsWeightAndMomentOnTheTriangles) {

@@ -288,6 +288,8 @@ private:
   // never move, so most rebuilds reuse the binning.
   bool walls_binned_ = false;
   std::vector<std::uint64_t> binned_wall_revision_;
+  // Which meshes were on when the lists were built: switching one on invalidates them.
+  std::vector<char> wall_enabled_at_build_;
   std::vector<std::uint32_t> candidate_start_, candidate_element_;
   std::vector<std::uint32_t> element_wall_;      // mesh index of each triangle element
   std::vector<std::uint32_t> element_triangle_;  // triangle index within its mesh
