@@ -120,6 +120,7 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
   p.max_discharge_time_s = proc.max_discharge_time_s;
   p.jam_time_s = proc.jam_time_s;
   p.empty_fraction = proc.empty_fraction;
+  p.jam_residue_fraction = proc.jam_residue_fraction;
   p.load_cell_interval_s = params.output.load_cell_interval_s;
   p.snapshot_interval_s = params.output.snapshot_interval_s;
   p.progress_interval_s = params.run.progress_interval_s;
@@ -421,6 +422,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   summary["end_time_s"] = result.end_time_s;
   summary["jammed"] = result.jammed;
   summary["emptied"] = result.emptied;
+  summary["stopped_with_residue"] = result.stopped_with_residue;
   summary["discharged_kg"] = result.discharged_kg;
   summary["steps"] = steps;
   summary["wall_clock_s"] = wall_s;
@@ -445,9 +447,11 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   manifest.finish(out / "manifest.json");
 
   std::cout << "silo dem: " << result.bodies_inserted << " beans (" << result.charge_kg << " kg), "
-            << (result.jammed    ? "JAMMED"
-                : result.emptied ? "emptied"
-                                 : "stopped at the time limit")
+            << (result.jammed                 ? "JAMMED"
+                : result.emptied              ? "emptied"
+                : result.stopped_with_residue ? "emptied but for a residue of " +
+                                                    std::to_string(result.remaining_count) + " beans,"
+                                              : "stopped at the time limit")
             << " after " << result.discharge_time_s << " s of discharge, flow rate " << result.flow_rate_kg_s
             << " kg/s\n";
   std::cout << "silo dem: outputs in " << std::filesystem::absolute(out).string() << "\n";

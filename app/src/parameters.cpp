@@ -474,6 +474,10 @@ void declare_parameters(Schema& s, const ProcedureParameters& d) {
          "Longest simulated discharge after the gate opens, in s (> 0).");
   s.real("Jam time", d.jam_time_s, 0.0, kMaxTime_s, "s",
          "The discharge counts as jammed when no bean has left for this long, in s (> 0).");
+  s.real("Jam residue fraction", d.jam_residue_fraction, 0.0, 1.0, "-",
+         "A discharge whose flow stops with at most this fraction of the charged mass left has "
+         "emptied but for a residue (beans lodged on the hopper wall), not jammed; dimensionless, "
+         "in [0, 1).");
   s.real("Empty fraction", d.empty_fraction, 0.0, 1.0, "-",
          "The discharge ends once at most this fraction of the charged beans is left in the "
          "silo, dimensionless, in [0, 1).");
@@ -492,6 +496,7 @@ void parse_parameters(const ParameterHandler& prm, ProcedureParameters& p) {
   p.gate_speed_m_s = prm.get_double(path, "Gate speed");
   p.max_discharge_time_s = prm.get_double(path, "Maximum discharge time");
   p.jam_time_s = prm.get_double(path, "Jam time");
+  p.jam_residue_fraction = prm.get_double(path, "Jam residue fraction");
   p.empty_fraction = prm.get_double(path, "Empty fraction");
 }
 
@@ -995,6 +1000,11 @@ void check_case(const Checker& c, const CaseParameters& p, const std::filesystem
     const std::string key = "Procedure/Empty fraction";
     if (!(c.real(key) < 1.0))
       c.fail(key, "value " + c.shown(key) + " must be below 1 (1 would end before any discharge)");
+  }
+  {
+    const std::string key = "Procedure/Jam residue fraction";
+    if (!(c.real(key) < 1.0))
+      c.fail(key, "value " + c.shown(key) + " must be below 1 (1 would call every jam a residue)");
   }
 
   // Output (a snapshot interval of 0 turns snapshots off; the pattern already excludes < 0)

@@ -230,7 +230,12 @@ SiloDischargeResult SiloDischarge::run(const Observers& obs) {
         break;
       }
       if (t - last_change_time >= settings_.jam_time_s) {
-        result.jammed = true;
+        // Flow has stopped. One bean resting in a crease of the hopper's facets is not an arch.
+        if (remaining > settings_.jam_residue_fraction * charge) {
+          result.jammed = true;
+        } else {
+          result.stopped_with_residue = true;
+        }
         break;
       }
       if (t >= settings_.max_discharge_time_s) break;
@@ -240,7 +245,8 @@ SiloDischargeResult SiloDischarge::run(const Observers& obs) {
   result.end_time_s = sim_.time_s();
   result.discharged_kg = last_mass;
   result.discharge_time_s =
-      result.emptied || result.jammed ? last_change_time : sim_.time_s() - result.open_time_s;
+      result.emptied || result.jammed || result.stopped_with_residue ? last_change_time
+                                                                     : sim_.time_s() - result.open_time_s;
   result.flow_rate_kg_s = steady_flow_rate(result.load_cell, last_mass);
   // Bean for bean: what left counts once, whether it was removed below the rig or lies below the
   // orifice plane; what is left lies above it.

@@ -172,6 +172,34 @@ TEST_F(SiloCli, ANarrowOrificeJams) {
             summary["discharged_count"].get<int>() + summary["remaining_count"].get<int>());
 }
 
+// A flow that stops with a small share of the charge left has emptied but for a residue (one
+// bean lodged in a crease of the hopper's facets ended a 7 kg run as "jammed"); above the share,
+// it jams. The classification changes nothing else: the same run, the same beans left.
+TEST_F(SiloCli, AFlowThatStopsWithLittleLeftIsAResidueNotAJam) {
+  // A nearly flat hopper (10 deg) with rough, rolling-resistant walls keeps most beans back.
+  const std::string rough = "subsection Geometry\n  set Hopper angle = 10\nend\n"
+                            "subsection Particle-wall\n  set Friction = 0.8\n  set Rolling friction = 0.3\nend\n";
+  auto summary_of = [&](const std::string& name, const std::string& extra) {
+    const fs::path deck = write_tiny_case(dir_ / name, rough + extra, "0.03");
+    const Result r = run("dem " + deck.string() + " --out " + (dir_ / name / "run").string());
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return nlohmann::json::parse(read(dir_ / name / "run" / "dem" / "summary.json"));
+  };
+  const auto strict = summary_of("strict", "");  // Jam residue fraction 0.01
+  const double share =
+      strict["remaining_mass_kg"].get<double>() / strict["charged_mass_kg"].get<double>();
+  ASSERT_GT(share, 0.01) << strict.dump();  // the case must stop with beans left (measured 62 of 80)
+  ASSERT_LT(share, 0.9) << strict.dump();   // and with some gone
+  EXPECT_TRUE(strict["jammed"].get<bool>());
+  EXPECT_FALSE(strict["stopped_with_residue"].get<bool>());
+
+  const auto lenient = summary_of("lenient", "subsection Procedure\n  set Jam residue fraction = 0.9\nend\n");
+  EXPECT_FALSE(lenient["jammed"].get<bool>()) << lenient.dump();
+  EXPECT_TRUE(lenient["stopped_with_residue"].get<bool>());
+  EXPECT_EQ(lenient["remaining_count"], strict["remaining_count"]);
+  EXPECT_EQ(lenient["discharge_time_s"], strict["discharge_time_s"]);
+}
+
 TEST_F(SiloCli, BadDeckFailsBeforeAnythingIsWritten) {
   const fs::path deck = write_tiny_case(dir_, "subsection Particle-wall\n  set Restitution = 1.5\nend\n");
   const fs::path out = dir_ / "never";

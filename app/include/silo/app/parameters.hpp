@@ -116,6 +116,8 @@ struct ProcedureParameters {              // subsection Procedure
   double gate_speed_m_s = 0.5;            // Gate speed (slide)
   double max_discharge_time_s = 60.0;     // Maximum discharge time
   double jam_time_s = 2.0;                // Jam time: no bean discharged for this long = jammed
+  double jam_residue_fraction = 0.01;     // Jam residue fraction: ... unless at most this share is
+                                          // left (a residue on the hopper wall), in [0, 1)
   double empty_fraction = 0.0;            // Empty fraction: stop once at most this share remains,
                                           // in [0, 1)
 };

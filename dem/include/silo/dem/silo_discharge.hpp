@@ -29,6 +29,9 @@ struct SiloDischargeSettings {
   double removal_z_m = -0.1;   ///< bodies below this height have left the rig
   double max_discharge_time_s = 60.0;
   double jam_time_s = 2.0;      ///< no body through the orifice for this long: jammed
+  /// ... unless at most this share of the charge is left: a few beans lodged on the hopper wall
+  /// are a residue, not an arch over the orifice (the flow ran until the silo was empty).
+  double jam_residue_fraction = 0.01;
   double empty_fraction = 0.0;  ///< stop once at most this share of the charge remains
   double load_cell_interval_s = 0.01;
   double snapshot_interval_s = 0.0;   ///< 0: no snapshots
@@ -47,6 +50,7 @@ struct SiloDischargeResult {
   bool settled = false;  ///< false when the settle phase hit its time limit
   bool jammed = false;
   bool emptied = false;
+  bool stopped_with_residue = false;  ///< flow stopped with at most jam_residue_fraction left
   double discharged_kg = 0.0;
   /// Bean accounting at the end: charged (in the silo, above the orifice plane, when the gate
   /// opened) = discharged (below the plane or removed below the rig) + remaining (still above it).
