@@ -845,6 +845,11 @@ public:
     if (!(real(key) > 0.0)) fail(key, "value " + shown(key) + " must be > 0" + unit_suffix(key));
   }
 
+  /// For a fraction whose pattern admits [0, 1]: 1 itself is refused, with the reason.
+  void below_one(const std::string& key, const std::string& why) const {
+    if (!(real(key) < 1.0)) fail(key, "value " + shown(key) + " must be below 1 (" + why + ")");
+  }
+
   std::string unit_suffix(const std::string& key) const {
     const std::string& unit = schema_.unit_of(key);
     return unit.empty() || unit == "-" ? std::string() : " " + unit;
@@ -996,16 +1001,8 @@ void check_case(const Checker& c, const CaseParameters& p, const std::filesystem
   if (p.procedure.gate == "slide") c.positive("Procedure/Gate speed");
   c.positive("Procedure/Maximum discharge time");
   c.positive("Procedure/Jam time");
-  {
-    const std::string key = "Procedure/Empty fraction";
-    if (!(c.real(key) < 1.0))
-      c.fail(key, "value " + c.shown(key) + " must be below 1 (1 would end before any discharge)");
-  }
-  {
-    const std::string key = "Procedure/Jam residue fraction";
-    if (!(c.real(key) < 1.0))
-      c.fail(key, "value " + c.shown(key) + " must be below 1 (1 would call every jam a residue)");
-  }
+  c.below_one("Procedure/Empty fraction", "1 would end before any discharge");
+  c.below_one("Procedure/Jam residue fraction", "1 would call every jam a residue");
 
   // Output (a snapshot interval of 0 turns snapshots off; the pattern already excludes < 0)
   c.positive("Output/Load cell interval");

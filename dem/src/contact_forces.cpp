@@ -175,9 +175,7 @@ void Simulation::compute_forces_with() {
       const auto& tri = wall.triangle(tri_index);
       // The triangle is no closer than its plane: most candidates (within the skin) end here.
       // The 1e-12 keeps the decision the closest-point test below would take, to the last bit.
-      if (std::abs((x - wall.vertices()[tri[0]]).dot(wall.face_normal(tri_index))) >= r * (1.0 + 1e-12)) {
-        continue;
-      }
+      if (std::abs(wall.plane_distance(tri_index, x)) >= r * (1.0 + 1e-12)) continue;
       const ClosestPoint cp = closest_point_on_triangle(x, wall.vertices()[tri[0]], wall.vertices()[tri[1]],
                                                         wall.vertices()[tri[2]]);
       const double dist_sq = (x - cp.point).squaredNorm();

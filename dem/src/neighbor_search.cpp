@@ -333,8 +333,8 @@ void Simulation::build_wall_candidates() {
         const std::uint32_t e = cell_triangles_[q];
         const TriangleMeshWall& w = walls_[element_wall_[e]];
         const auto& tri = w.triangle(element_triangle_[e]);
-        const double plane_distance = (x - w.vertices()[tri[0]]).dot(w.face_normal(element_triangle_[e]));
-        if (std::abs(plane_distance) >= reach * (1.0 + 1e-12)) continue;  // its plane is out of reach
+        // Its plane out of reach: the triangle is too (the 1e-12 keeps the exact decision).
+        if (std::abs(w.plane_distance(element_triangle_[e], x)) >= reach * (1.0 + 1e-12)) continue;
         const ClosestPoint cp =
             closest_point_on_triangle(x, w.vertices()[tri[0]], w.vertices()[tri[1]], w.vertices()[tri[2]]);
         if ((cp.point - x).squaredNorm() < reach * reach) {

@@ -43,6 +43,10 @@ public:
   /// Global edge id of edge k of triangle t.
   std::uint32_t edge_id(std::size_t t, int k) const { return triangle_edges_[t][k]; }
   const Vec3& face_normal(std::size_t t) const { return normals_[t]; }
+  /// Signed distance of x from the plane of triangle t: no point of the triangle is nearer.
+  double plane_distance(std::size_t t, const Vec3& x) const {
+    return (x - vertices_[triangles_[t][0]]).dot(normals_[t]);
+  }
   double area(std::size_t t) const { return areas_[t]; }
   int region(std::size_t t) const { return regions_.empty() ? -1 : regions_[t]; }
   Vec3 centroid(std::size_t t) const;
