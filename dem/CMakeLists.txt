@@ -4,6 +4,7 @@ add_library(silo_dem STATIC
   src/materials.cpp
   src/shape.cpp
   src/walls.cpp
+  src/checkpoint.cpp
   src/stl_io.cpp
   src/gmsh_io.cpp
   src/time_step.cpp

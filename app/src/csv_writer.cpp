@@ -19,6 +19,7 @@ struct CsvWriter::State {
   std::ofstream out;
   std::vector<std::string> columns;
   std::size_t rows_written = 0;
+  std::uint64_t bytes_written = 0;
   bool open = false;
   // Exceptions in flight when the file was opened: more of them in the destructor means the
   // writer dies during stack unwinding, i.e. the run failed and the series is incomplete.
@@ -41,9 +42,9 @@ void check_column_name(const std::string& name) {
                                 "mass_kg, flow_rate_kg_s, or porosity_1 for a dimensionless one");
 }
 
-CsvWriter::CsvWriter(fs::path file, std::vector<std::string> columns,
-                     const std::vector<std::string>& comments)
-    : state_(std::make_unique<State>()) {
+namespace {
+
+void check_columns(const fs::path& file, const std::vector<std::string>& columns) {
   if (columns.empty()) throw std::invalid_argument("CSV file " + file.string() + " has no columns");
   std::set<std::string> seen;
   for (const std::string& name : columns) {
@@ -51,6 +52,43 @@ CsvWriter::CsvWriter(fs::path file, std::vector<std::string> columns,
     if (!seen.insert(name).second)
       throw std::invalid_argument("CSV column name '" + name + "' appears twice in " + file.string());
   }
+}
+
+}  // namespace
+
+CsvWriter CsvWriter::resume(fs::path file, std::vector<std::string> columns, std::uint64_t bytes,
+                            std::size_t rows) {
+  check_columns(file, columns);
+  CsvWriter writer;
+  writer.state_ = std::make_unique<State>();
+  State& s = *writer.state_;
+  s.file = std::move(file);
+  s.partial_file = s.file;
+  s.partial_file += ".partial";
+  s.columns = std::move(columns);
+  std::error_code ec;
+  const std::uintmax_t size = fs::file_size(s.partial_file, ec);
+  if (ec)
+    throw std::runtime_error("cannot resume " + s.partial_file.string() + ": " + ec.message());
+  if (size < bytes)
+    throw std::runtime_error("cannot resume " + s.partial_file.string() + ": it holds " + std::to_string(size) +
+                             " bytes, the checkpoint expects at least " + std::to_string(bytes));
+  fs::resize_file(s.partial_file, bytes, ec);  // drop the rows written after the checkpoint
+  if (ec)
+    throw std::runtime_error("cannot resume " + s.partial_file.string() + ": " + ec.message());
+  s.out.open(s.partial_file, std::ios::out | std::ios::app | std::ios::binary);
+  if (!s.out) throw std::runtime_error("cannot open " + s.partial_file.string() + " for writing");
+  s.open = true;
+  s.uncaught_at_open = std::uncaught_exceptions();
+  s.rows_written = rows;
+  s.bytes_written = bytes;
+  return writer;
+}
+
+CsvWriter::CsvWriter(fs::path file, std::vector<std::string> columns,
+                     const std::vector<std::string>& comments)
+    : state_(std::make_unique<State>()) {
+  check_columns(file, columns);
 
   State& s = *state_;
   s.file = std::move(file);
@@ -71,12 +109,17 @@ CsvWriter::CsvWriter(fs::path file, std::vector<std::string> columns,
       std::string text = comment.substr(begin, end == std::string::npos ? end : end - begin);
       if (!text.empty() && text.back() == '\r') text.pop_back();
       s.out << (text.empty() ? "#" : "# ") << text << '\n';
+      s.bytes_written += (text.empty() ? 1 : 2) + text.size() + 1;
       if (end == std::string::npos) break;
       begin = end + 1;
     }
   }
-  for (std::size_t i = 0; i < s.columns.size(); ++i) s.out << (i ? "," : "") << s.columns[i];
+  for (std::size_t i = 0; i < s.columns.size(); ++i) {
+    s.out << (i ? "," : "") << s.columns[i];
+    s.bytes_written += (i ? 1 : 0) + s.columns[i].size();
+  }
   s.out << '\n';
+  ++s.bytes_written;
   if (!s.out) throw std::runtime_error("cannot write to " + s.partial_file.string());
 }
 
@@ -127,6 +170,7 @@ void CsvWriter::write_row(const double* values, std::size_t count) {
   s.out.write(s.line.data(), static_cast<std::streamsize>(s.line.size()));
   if (!s.out) throw std::runtime_error("cannot write to " + s.partial_file.string());
   ++s.rows_written;
+  s.bytes_written += s.line.size();
 }
 
 void CsvWriter::flush() {
@@ -148,10 +192,18 @@ void CsvWriter::close() {
                              ec.message());
 }
 
+void CsvWriter::abandon() {
+  if (!is_open()) return;
+  state_->open = false;
+  state_->out.close();
+  if (!state_->out) throw std::runtime_error("cannot write to " + state_->partial_file.string());
+}
+
 const fs::path& CsvWriter::file() const { return state_->file; }
 const fs::path& CsvWriter::partial_file() const { return state_->partial_file; }
 const std::vector<std::string>& CsvWriter::columns() const { return state_->columns; }
 std::size_t CsvWriter::rows_written() const { return state_->rows_written; }
+std::uint64_t CsvWriter::bytes_written() const { return state_->bytes_written; }
 bool CsvWriter::is_open() const { return state_ && state_->open; }
 
 }  // namespace silo::app

@@ -4,6 +4,7 @@
 #include "silo/app/manifest.hpp"
 #include "silo/app/output_directory.hpp"
 #include "silo/app/particle_vtk_writer.hpp"
+#include "silo/dem/checkpoint.hpp"
 #include "silo/dem/instruments.hpp"
 #include "silo/dem/surface_triangulation.hpp"
 #include "silo/geometry/wall_mesh.hpp"
@@ -12,6 +13,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -172,6 +174,72 @@ void write_wall_elements(const dem::Simulation& sim, const std::filesystem::path
 
 }  // namespace
 
+namespace {
+
+// Ctrl-C or a SIGTERM (a batch system's time limit) during a run: the run writes a checkpoint at
+// the end of the step and stops; a second signal ends it at once.
+volatile std::sig_atomic_t stop_signal = 0;
+
+extern "C" void on_stop_signal(int signal_number) {
+  if (stop_signal != 0) {
+    std::signal(signal_number, SIG_DFL);
+    std::raise(signal_number);
+    return;
+  }
+  stop_signal = signal_number;
+}
+
+/// Installs the handlers for the lifetime of the run and puts the old ones back after it.
+class StopSignalGuard {
+public:
+  StopSignalGuard() {
+    stop_signal = 0;
+    old_int_ = std::signal(SIGINT, on_stop_signal);
+    old_term_ = std::signal(SIGTERM, on_stop_signal);
+  }
+  ~StopSignalGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+  StopSignalGuard(const StopSignalGuard&) = delete;
+  StopSignalGuard& operator=(const StopSignalGuard&) = delete;
+
+private:
+  void (*old_int_)(int) = SIG_DFL;
+  void (*old_term_)(int) = SIG_DFL;
+};
+
+/// The deck as the checkpoint compares it: every entry but those that cannot change the results.
+std::string results_relevant_parameters(const nlohmann::json& as_parsed) {
+  nlohmann::json p = as_parsed;
+  if (p.contains("Run")) {
+    p["Run"].erase("Threads");
+    p["Run"].erase("Progress interval");
+  }
+  if (p.contains("Output")) p["Output"].erase("Checkpoint interval");
+  return p.dump();
+}
+
+/// The first entry where two decks differ: its "Section/Entry" path and how it differs.
+std::pair<std::string, std::string> first_difference(const nlohmann::json& checkpoint, const nlohmann::json& deck,
+                                                     const std::string& path = "") {
+  if (checkpoint.is_object() && deck.is_object()) {
+    for (const auto& [key, value] : checkpoint.items()) {
+      const std::string here = path.empty() ? key : path + "/" + key;
+      if (!deck.contains(key)) return {here, "the run's deck has it, this one does not"};
+      auto d = first_difference(value, deck.at(key), here);
+      if (!d.first.empty()) return d;
+    }
+    for (const auto& [key, value] : deck.items())
+      if (!checkpoint.contains(key)) return {path.empty() ? key : path + "/" + key, "the run's deck does not have it"};
+    return {};
+  }
+  if (checkpoint != deck) return {path, "the run started with " + checkpoint.dump() + ", this deck has " + deck.dump()};
+  return {};
+}
+
+}  // namespace
+
 int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   if (params.run.threads > 0) omp_set_num_threads(static_cast<int>(params.run.threads));
   SiloDemModel model = build_silo_dem_model(params);  // input errors surface here, nothing written yet
@@ -179,27 +247,93 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   const geometry::SiloGeometry& geo = model.geometry;
 
   const auto& out = options.output_directory;
-  prepare_output_directory(out, options.force);
+  const std::filesystem::path dem_dir = out / "dem";
+  const std::filesystem::path checkpoint_file = dem_dir / "checkpoint.bin";
+
+  // A resumed run reads the checkpoint's first part (what the output files held, the driver's
+  // clocks) before it reopens the files; the rest after the instruments are set up, in the order
+  // the checkpoint was written.
+  std::ifstream checkpoint_in;
+  std::optional<dem::CheckpointReader> resume;
+  struct DriverState {
+    std::uint64_t mass_bytes = 0, sensor_bytes = 0, wall_load_bytes = 0;
+    std::uint64_t mass_rows = 0, sensor_rows = 0, wall_load_rows = 0;
+    std::vector<ParticleVtkWriter::Entry> snapshots;
+    double next_sensor = 0.0, window_start = 0.0, next_window = 0.0, last_snapshot_time = -1.0;
+    double body_steps = 0.0, wall_clock_s = 0.0, rest_start_s = 0.0;
+    dem::Vec3 rest_start_impulse = dem::Vec3::Zero();
+    std::string rest_record;
+    std::uint64_t steps_before = 0, segments = 1;
+    bool has_rest_profile = false, has_markers = false;
+  } restored;
+  if (options.resume) {
+    checkpoint_in.open(checkpoint_file, std::ios::binary);
+    if (!checkpoint_in)
+      throw OutputDirectoryError("cannot resume: no checkpoint " + checkpoint_file.string() +
+                                 " (a run writes one every Output/Checkpoint interval, and when it is stopped)");
+    resume.emplace(checkpoint_in, checkpoint_file.string());
+    dem::CheckpointReader& in = *resume;
+    in.section("silo dem driver");
+    const std::string deck = in.text();
+    const std::string here = results_relevant_parameters(params.as_parsed);
+    if (deck != here) {
+      const auto [entry, how] = first_difference(nlohmann::json::parse(deck), nlohmann::json::parse(here));
+      throw InputError(params.source, 0, entry,
+                       "differs from the deck the run in " + out.string() + " started with (" + how +
+                           "): a run resumes with its own deck");
+    }
+    in.value(restored.mass_bytes);
+    in.value(restored.mass_rows);
+    in.value(restored.sensor_bytes);
+    in.value(restored.sensor_rows);
+    in.value(restored.wall_load_bytes);
+    in.value(restored.wall_load_rows);
+    const auto n_snapshots = in.value<std::uint64_t>();
+    for (std::uint64_t k = 0; k < n_snapshots; ++k) {
+      const auto t = in.value<double>();
+      restored.snapshots.push_back({t, in.text()});
+    }
+    in.value(restored.next_sensor);
+    in.value(restored.window_start);
+    in.value(restored.next_window);
+    in.value(restored.last_snapshot_time);
+    in.value(restored.body_steps);
+    in.value(restored.wall_clock_s);
+    in.value(restored.rest_start_s);
+    in.value(restored.rest_start_impulse);
+    restored.rest_record = in.text();
+    in.value(restored.steps_before);
+    in.value(restored.segments);
+    in.value(restored.has_rest_profile);
+    in.value(restored.has_markers);
+    ++restored.segments;
+  } else {
+    prepare_output_directory(out, options.force);
+  }
   RunManifest manifest(options.command_line);
   manifest.set("case_file", params.source);
   manifest.set("parameters", params.as_parsed);
   manifest.set("seed", params.run.seed);
   manifest.set("threads", omp_get_max_threads());
   manifest.set("stiffness", model.stiffness_note);
+  if (resume) manifest.set("run_segments", restored.segments);
 
   std::cerr << "silo: case " << params.source << "\n";
   std::cerr << "silo: " << model.stiffness_note << "\n";
   std::cerr << "silo: " << omp_get_max_threads() << " threads, seed " << params.run.seed << "\n";
 
-  const std::filesystem::path dem_dir = out / "dem";
   std::filesystem::create_directories(dem_dir);
-  CsvWriter load_cell(dem_dir / "mass.csv", {"time_s", "discharged_kg"},
-                      {"Load cell: mass of beans that have passed below the orifice plane,",
-                       "against time since the gate opened. Case: " + params.source});
+  const std::vector<std::string> mass_columns{"time_s", "discharged_kg"};
+  CsvWriter load_cell =
+      resume ? CsvWriter::resume(dem_dir / "mass.csv", mass_columns, restored.mass_bytes, restored.mass_rows)
+             : CsvWriter(dem_dir / "mass.csv", mass_columns,
+                         {"Load cell: mass of beans that have passed below the orifice plane,",
+                          "against time since the gate opened. Case: " + params.source});
   std::unique_ptr<ParticleVtkWriter> vtk;
   if (params.output.snapshot_interval_s > 0.0) {
     std::filesystem::create_directories(dem_dir / "particles");
     vtk = std::make_unique<ParticleVtkWriter>(dem_dir / "particles", "particles");
+    if (resume) vtk->resume_after(restored.snapshots);
   }
 
   // Wall sensors A-E: the silo wall's triangles whose centroid lies on each sensor's patch.
@@ -229,7 +363,9 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     c << g.name() << ": " << g.triangles().size() << " wall triangles, " << g.area_m2() << " m2";
     sensor_comments.push_back(c.str());
   }
-  CsvWriter sensors(dem_dir / "wall_sensors.csv", sensor_columns, sensor_comments);
+  CsvWriter sensors = resume ? CsvWriter::resume(dem_dir / "wall_sensors.csv", sensor_columns,
+                                                 restored.sensor_bytes, restored.sensor_rows)
+                             : CsvWriter(dem_dir / "wall_sensors.csv", sensor_columns, sensor_comments);
   {
     // Which wall elements (wall_elements.csv) each sensor reads: A = 0 .. E = 4.
     CsvWriter patches(dem_dir / "sensor_elements.csv", {"sensor_1", "element_1"},
@@ -240,20 +376,23 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     patches.close();
   }
   const double sensor_interval = params.output.sensor_interval_s;
-  double next_sensor = sim.time_s() + sensor_interval;
+  double next_sensor = resume ? restored.next_sensor : sim.time_s() + sensor_interval;
 
   // Wall loads for the wall model: every element's impulse over consecutive windows, written as
   // differences of the running sums so the windows add up to the total exactly.
   write_wall_elements(sim, dem_dir / "wall_elements.csv");
-  CsvWriter wall_loads(
-      dem_dir / "wall_loads.csv",
-      {"window_start_s", "window_end_s", "element_1", "impulse_x_N_s", "impulse_y_N_s", "impulse_z_N_s"},
-      {"Impulse of the beans on each wall element (wall_elements.csv) over consecutive windows",
-       "of simulated time; elements with no contact in a window are left out. The mean",
-       "traction over any union of windows is the summed impulse / (duration * area)."});
+  const std::vector<std::string> wall_load_columns{"window_start_s", "window_end_s",  "element_1",
+                                                   "impulse_x_N_s",  "impulse_y_N_s", "impulse_z_N_s"};
+  CsvWriter wall_loads =
+      resume ? CsvWriter::resume(dem_dir / "wall_loads.csv", wall_load_columns, restored.wall_load_bytes,
+                                 restored.wall_load_rows)
+             : CsvWriter(dem_dir / "wall_loads.csv", wall_load_columns,
+                         {"Impulse of the beans on each wall element (wall_elements.csv) over consecutive windows",
+                          "of simulated time; elements with no contact in a window are left out. The mean",
+                          "traction over any union of windows is the summed impulse / (duration * area)."});
   const double window = params.output.wall_load_window_s;
-  double window_start = sim.time_s();
-  double next_window = window_start + window;  // a fixed schedule, like the sensors': no drift
+  double window_start = resume ? restored.window_start : sim.time_s();
+  double next_window = resume ? restored.next_window : window_start + window;  // a fixed schedule: no drift
   std::vector<dem::Vec3> last_impulse(sim.num_wall_elements(), dem::Vec3::Zero());
   const auto flush_window = [&](const dem::Simulation& s) {
     const auto& impulses = s.wall_impulses();
@@ -266,7 +405,6 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     }
     window_start = s.time_s();
   };
-
   // The settled bed, as the wall model's static load case needs it: the wall loads averaged over
   // the rest (after settling, before the gate opens), by bands of height, and the global balance of
   // the walls' vertical force against the charge's weight over the same span.
@@ -282,14 +420,15 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     split(geo.transition_z_m(), geo.top_z_m(), true);
   }
   std::optional<dem::WallBandProfile> rest_profile;
-  dem::Vec3 rest_start_impulse = dem::Vec3::Zero();
-  double rest_start_s = 0.0;
+  dem::Vec3 rest_start_impulse = restored.rest_start_impulse;
+  double rest_start_s = restored.rest_start_s;
   const auto total_wall_impulse = [](const dem::Simulation& s) {
     dem::Vec3 sum = dem::Vec3::Zero();
     for (const auto& e : s.wall_impulses()) sum += e.impulse_N_s;
     return sum;
   };
-  nlohmann::json rest_record;
+  nlohmann::json rest_record =
+      restored.rest_record.empty() ? nlohmann::json() : nlohmann::json::parse(restored.rest_record);
   const auto record_rest = [&](const dem::Simulation& s) {
     const double duration = s.time_s() - rest_start_s;
     const auto bands = rest_profile->read(s);
@@ -324,7 +463,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   std::optional<dem::MarkerLayer> markers;
   dem::SiloDischarge procedure(sim, model.procedure, model.bean_shape, model.gate_wall);
   dem::SiloDischarge::Observers observers;
-  double last_snapshot_time = -1.0;
+  double last_snapshot_time = restored.last_snapshot_time;
   observers.snapshot = [&](const dem::Simulation& s, dem::DischargePhase) {
     if (!vtk || s.time_s() <= last_snapshot_time) return;
     vtk->write(snapshot_of(s));
@@ -334,7 +473,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     load_cell.add_row({sample.time_s, sample.mass_kg});
     if (markers) markers->update(sim);
   };
-  double body_steps = 0.0;
+  double body_steps = restored.body_steps;
   observers.after_step = [&](const dem::Simulation& s, dem::DischargePhase) {
     body_steps += static_cast<double>(s.num_bodies());
     if (s.time_s() + 0.5 * s.time_step_s() >= next_sensor) {
@@ -379,12 +518,126 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
       markers.emplace(s, m);
     }
   };
+
+  // Checkpoints: the driver's state, the DEM system, the procedure and the instruments, in this
+  // order (the order a resumed run reads them in), written through a .partial file and a rename
+  // so that the previous checkpoint stays whole until the new one is.
+  const auto wall_start = std::chrono::steady_clock::now();
+  const auto wall_clock_so_far = [&] {
+    return restored.wall_clock_s +
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  };
+  const std::uint64_t steps_before = resume ? restored.steps_before : sim.steps_done();
+  const auto write_checkpoint = [&](const dem::Simulation& s) {
+    const auto t0 = std::chrono::steady_clock::now();
+    load_cell.flush();
+    sensors.flush();
+    wall_loads.flush();
+    std::filesystem::path partial = checkpoint_file;
+    partial += ".partial";
+    {
+      std::ofstream file(partial, std::ios::out | std::ios::trunc | std::ios::binary);
+      if (!file) throw std::runtime_error("cannot write " + partial.string());
+      dem::CheckpointWriter ck(file);
+      ck.section("silo dem driver");
+      ck.text(results_relevant_parameters(params.as_parsed));
+      ck.value(load_cell.bytes_written());
+      ck.value(static_cast<std::uint64_t>(load_cell.rows_written()));
+      ck.value(sensors.bytes_written());
+      ck.value(static_cast<std::uint64_t>(sensors.rows_written()));
+      ck.value(wall_loads.bytes_written());
+      ck.value(static_cast<std::uint64_t>(wall_loads.rows_written()));
+      const std::vector<ParticleVtkWriter::Entry> no_snapshots;
+      const auto& snapshots = vtk ? vtk->entries() : no_snapshots;
+      ck.value(static_cast<std::uint64_t>(snapshots.size()));
+      for (const auto& e : snapshots) {
+        ck.value(e.time_s);
+        ck.text(e.file);
+      }
+      ck.value(next_sensor);
+      ck.value(window_start);
+      ck.value(next_window);
+      ck.value(last_snapshot_time);
+      ck.value(body_steps);
+      ck.value(wall_clock_so_far());
+      ck.value(rest_start_s);
+      ck.value(rest_start_impulse);
+      ck.text(rest_record.is_null() ? std::string() : rest_record.dump());
+      ck.value(steps_before);
+      ck.value(restored.segments);
+      ck.value(rest_profile.has_value());
+      ck.value(markers.has_value());
+      s.save_state(ck);
+      procedure.save_state(ck);
+      ck.section("silo dem instruments");
+      ck.array(last_impulse);
+      for (const auto& g : gauges) g.save_state(ck);
+      if (rest_profile) rest_profile->save_state(ck);
+      if (markers) markers->save_state(ck);
+      ck.finish();
+      file.close();
+      if (!file) throw std::runtime_error("cannot write " + partial.string());
+    }
+    std::filesystem::rename(partial, checkpoint_file);
+    const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cerr << "silo: checkpoint at t = " << s.time_s() << " s simulated: " << checkpoint_file.string() << " ("
+              << std::filesystem::file_size(checkpoint_file) / 1000000 << " MB, " << took << " s)\n";
+  };
+  if (resume) {
+    dem::CheckpointReader& in = *resume;
+    sim.load_state(in);
+    procedure.load_state(in);
+    in.section("silo dem instruments");
+    in.array(last_impulse);
+    in.expect(last_impulse.size() == sim.num_wall_elements(), "the wall loads cover another wall");
+    for (auto& g : gauges) g.load_state(in);
+    if (restored.has_rest_profile) {
+      rest_profile.emplace(sim, model.silo_wall, band_edges);
+      rest_profile->load_state(in);
+    }
+    if (restored.has_markers) markers.emplace(dem::MarkerLayer::load(in));
+    in.finish();
+    checkpoint_in.close();
+    std::cerr << "silo: resumed from " << checkpoint_file.string() << " at t = " << sim.time_s()
+              << " s simulated, in the " << dem::to_string(procedure.phase()) << " phase\n";
+  }
+
+  const StopSignalGuard signal_guard;
+  const double checkpoint_interval = params.output.checkpoint_interval_s;
+  auto last_checkpoint = std::chrono::steady_clock::now();
+  observers.end_of_step = [&](const dem::Simulation& s, dem::DischargePhase) {
+    const bool stop_time = options.stop_at_s > 0.0 && s.time_s() + 0.5 * s.time_step_s() >= options.stop_at_s;
+    const bool stop = stop_signal != 0 || stop_time;
+    bool due = stop;
+    if (!due && checkpoint_interval > 0.0) {
+      const auto now = std::chrono::steady_clock::now();
+      due = std::chrono::duration<double>(now - last_checkpoint).count() >= checkpoint_interval;
+    }
+    if (!due) return false;
+    write_checkpoint(s);
+    last_checkpoint = std::chrono::steady_clock::now();
+    return stop;
+  };
   std::cerr << sim.startup_report() << "\n";
 
-  const auto wall_start = std::chrono::steady_clock::now();
-  const std::uint64_t steps_before = sim.steps_done();
   const dem::SiloDischargeResult result = procedure.run(observers);
-  const double wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  const double wall_s = wall_clock_so_far();
+  if (result.interrupted) {
+    // The series stay FILE.partial: they go on when the run is resumed.
+    load_cell.abandon();
+    sensors.abandon();
+    wall_loads.abandon();
+    const std::string how = stop_signal != 0 ? "stopped by signal " + std::to_string(stop_signal)
+                                             : "stopped at the requested time";
+    manifest.set("interrupted", how + " at t = " + std::to_string(sim.time_s()) +
+                                    " s simulated; resume with --resume (dem/checkpoint.bin)");
+    manifest.finish(out / "manifest.json");
+    std::cout << "silo dem: " << how << " at t = " << sim.time_s() << " s simulated, in the "
+              << dem::to_string(procedure.phase()) << " phase; checkpoint " << checkpoint_file.string() << "\n";
+    std::cout << "  continue with: silo dem " << (options.case_file.empty() ? "" : options.case_file + " ") << "--out "
+              << out.string() << " --resume\n";
+    return stop_signal != 0 ? 128 + stop_signal : 0;
+  }
   if (sim.time_s() > window_start) flush_window(sim);
   load_cell.close();
   sensors.close();
@@ -426,6 +679,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   summary["discharged_kg"] = result.discharged_kg;
   summary["steps"] = steps;
   summary["wall_clock_s"] = wall_s;
+  summary["run_segments"] = restored.segments;
   const auto& stats = sim.neighbor_statistics();
   if (!rest_record.is_null()) summary["rest"] = rest_record;
   summary["neighbor_list_rebuilds"] = stats.rebuilds;
@@ -445,6 +699,9 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   manifest.set("outputs", outputs);
   manifest.set("result", summary);
   manifest.finish(out / "manifest.json");
+  // The run is complete: its checkpoint (tens of MB) has nothing left to resume.
+  std::error_code no_checkpoint;
+  std::filesystem::remove(checkpoint_file, no_checkpoint);
 
   std::cout << "silo dem: " << result.bodies_inserted << " beans (" << result.charge_kg << " kg), "
             << (result.jammed                 ? "JAMMED"

@@ -31,6 +31,15 @@ int main(int argc, char** argv) {
   dem_cmd->add_option("--out,-o", out_dir, "Output folder (created; must be empty unless --force)")
       ->required();
   dem_cmd->add_flag("--force", force, "Write into a non-empty output folder");
+  bool resume = false;
+  dem_cmd->add_flag("--resume", resume,
+                    "Continue the run in --out from its checkpoint (dem/checkpoint.bin), with the same deck")
+      ->excludes("--force");
+  double stop_at = 0.0;
+  dem_cmd
+      ->add_option("--stop-at", stop_at,
+                   "Write a checkpoint and stop once the simulated time reaches this, in s (resume later)")
+      ->check(CLI::PositiveNumber);
   unsigned int seed_override = 0;
   dem_cmd
       ->add_option("--seed", seed_override,
@@ -78,6 +87,9 @@ int main(int argc, char** argv) {
       options.output_directory = out_dir;
       options.force = force;
       options.command_line = command.str();
+      options.case_file = case_file;
+      options.resume = resume;
+      options.stop_at_s = stop_at;
       return silo::app::run_dem_case(params, options);
     }
     if (fem_cmd->parsed()) {

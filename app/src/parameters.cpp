@@ -517,6 +517,12 @@ void declare_parameters(Schema& s, const OutputParameters& d) {
          "Height of the bands of the settled wall pressure profile (dem/rest_wall_profile.csv: the "
          "wall loads averaged over the rest before the gate opens), in m (> 0); hopper and barrel "
          "are split into equal bands no higher than this, meeting at the transition.");
+  s.real("Checkpoint interval", d.checkpoint_interval_s, 0.0, 1e7, "s",
+         "Wall-clock time between checkpoints of a DEM run (dem/checkpoint.bin), in s; 0 writes none. "
+         "A stopped run (Ctrl-C, a time limit, a lost machine) continues from the latest with "
+         "`silo dem CASE --out DIR --resume`, to the bitwise same results; the checkpoint is removed "
+         "when the run ends. Neither this entry nor Run/Threads nor Run/Progress interval changes "
+         "the results, so they may differ when resuming.");
   s.leave();
 }
 
@@ -527,6 +533,7 @@ void parse_parameters(const ParameterHandler& prm, OutputParameters& p) {
   p.sensor_interval_s = prm.get_double(path, "Sensor interval");
   p.wall_load_window_s = prm.get_double(path, "Wall load window");
   p.profile_band_height_m = prm.get_double(path, "Profile band height");
+  p.checkpoint_interval_s = prm.get_double(path, "Checkpoint interval");
 }
 
 void declare_parameters(Schema& s, const ShellModelParameters& d) {

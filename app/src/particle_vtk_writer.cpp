@@ -201,4 +201,9 @@ void ParticleVtkWriter::write_collection() const {
   rename_into_place(partial, file);
 }
 
+void ParticleVtkWriter::resume_after(std::vector<Entry> entries) {
+  if (!entries_.empty()) throw std::logic_error("ParticleVtkWriter::resume_after: snapshots already written");
+  entries_ = std::move(entries);
+}
+
 }  // namespace silo::app

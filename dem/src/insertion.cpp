@@ -1,5 +1,6 @@
 #include "silo/dem/insertion.hpp"
 
+#include "silo/dem/checkpoint.hpp"
 #include "silo/dem/random.hpp"
 
 #include <cmath>
@@ -76,6 +77,28 @@ std::size_t RainInserter::insert_due(Simulation& sim) {
     inserted_mass_kg_ += body_mass_kg_;
   }
   return added;
+}
+
+void RainInserter::save_state(CheckpointWriter& out) const {
+  out.section("rain insertion");
+  out.value(shape_);
+  out.value(start_time_s_);
+  out.value(inserted_);
+  out.value(inserted_mass_kg_);
+  out.value(body_mass_kg_);
+  out.value(attempt_);
+  out.value(attempts_for_body_);
+}
+
+void RainInserter::load_state(CheckpointReader& in) {
+  in.section("rain insertion");
+  in.expect(in.value<int>() == shape_, "the checkpoint inserts another particle shape");
+  in.value(start_time_s_);
+  in.value(inserted_);
+  in.value(inserted_mass_kg_);
+  in.value(body_mass_kg_);
+  in.value(attempt_);
+  in.value(attempts_for_body_);
 }
 
 }  // namespace silo::dem

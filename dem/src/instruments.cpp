@@ -1,5 +1,7 @@
 #include "silo/dem/instruments.hpp"
 
+#include "silo/dem/checkpoint.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -187,6 +189,56 @@ void MarkerLayer::update(const Simulation& sim) {
   result_.v_center_m_s = n_center > 0 ? descent_center / static_cast<double>(n_center) / t : 0.0;
   result_.window_s = t;
   result_.window_closed = reached_end;
+}
+
+// ---- checkpoints -------------------------------------------------------------------------------
+
+void WallPatchGauge::save_state(CheckpointWriter& out) const {
+  out.section("wall gauge " + name_);
+  out.array(last_impulse_);
+  out.value(last_time_s_);
+}
+
+void WallPatchGauge::load_state(CheckpointReader& in) {
+  in.section("wall gauge " + name_);
+  std::vector<Vec3> last;
+  in.array(last);
+  in.expect(last.size() == last_impulse_.size(), "gauge " + name_ + " covers another patch");
+  last_impulse_ = std::move(last);
+  in.value(last_time_s_);
+}
+
+void WallBandProfile::save_state(CheckpointWriter& out) const {
+  out.section("wall band profile");
+  out.array(start_impulse_);
+  out.value(start_time_s_);
+}
+
+void WallBandProfile::load_state(CheckpointReader& in) {
+  in.section("wall band profile");
+  std::vector<Vec3> start;
+  in.array(start);
+  in.expect(start.size() == start_impulse_.size(), "the profile covers another wall");
+  start_impulse_ = std::move(start);
+  in.value(start_time_s_);
+}
+
+void MarkerLayer::save_state(CheckpointWriter& out) const {
+  out.section("marker layer");
+  out.value(settings_);
+  out.array(markers_);
+  out.value(t0_);
+  out.value(result_);
+}
+
+MarkerLayer MarkerLayer::load(CheckpointReader& in) {
+  in.section("marker layer");
+  MarkerLayer layer;
+  in.value(layer.settings_);
+  in.array(layer.markers_);
+  in.value(layer.t0_);
+  in.value(layer.result_);
+  return layer;
 }
 
 }  // namespace silo::dem

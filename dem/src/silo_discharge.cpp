@@ -1,5 +1,7 @@
 #include "silo/dem/silo_discharge.hpp"
 
+#include "silo/dem/checkpoint.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -53,7 +55,8 @@ SiloDischarge::SiloDischarge(Simulation& sim, SiloDischargeSettings settings, in
       settings_(std::move(settings)),
       bean_shape_(bean_shape),
       gate_wall_(gate_wall),
-      gate_plane_(gate_plane) {
+      gate_plane_(gate_plane),
+      inserter_(settings_.fill, bean_shape) {
   if (!(settings_.load_cell_interval_s > 0.0))
     throw std::invalid_argument("load cell interval must be positive");
 }
@@ -105,91 +108,7 @@ void SiloDischarge::maybe_progress(const Observers& obs, DischargePhase phase, d
   steps_at_last_progress_ = sim_.steps_done();
 }
 
-SiloDischargeResult SiloDischarge::run(const Observers& obs) {
-  SiloDischargeResult result;
-  const double dt = sim_.time_step_s();
-  wall_start_ = last_progress_ = wall_clock_s();
-  steps_at_last_progress_ = sim_.steps_done();
-  double next_snapshot = sim_.time_s();
-  auto snapshot_due = [&](DischargePhase phase) {
-    if (settings_.snapshot_interval_s <= 0.0 || !obs.snapshot) return;
-    if (sim_.time_s() + 0.5 * dt >= next_snapshot) {
-      obs.snapshot(sim_, phase);
-      next_snapshot += settings_.snapshot_interval_s;
-    }
-  };
-  auto phase_change = [&](DischargePhase phase) {
-    if (obs.phase_change) obs.phase_change(sim_, phase);
-  };
-  const std::uint64_t remove_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.01 / dt));
-
-  // ---- fill ----
-  phase_change(DischargePhase::fill);
-  RainInserter inserter(settings_.fill, bean_shape_);
-  const std::uint64_t target = inserter.target_count(sim_.shape(bean_shape_).mass_kg);
-  while (!inserter.done()) {
-    inserter.insert_due(sim_);
-    snapshot_due(DischargePhase::fill);
-    sim_.step();
-    if (obs.after_step) obs.after_step(sim_, DischargePhase::fill);
-    if (sim_.steps_done() % remove_every == 0) remove_departed();
-    maybe_progress(obs, DischargePhase::fill,
-                   static_cast<double>(inserter.inserted()) / static_cast<double>(target));
-  }
-  result.bodies_inserted = inserter.inserted();
-  result.fill_end_s = sim_.time_s();
-
-  // ---- settle ----
-  phase_change(DischargePhase::settle);
-  const std::uint64_t check_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.005 / dt));
-  const double settle_start = sim_.time_s();
-  while (true) {
-    sim_.step();
-    if (obs.after_step) obs.after_step(sim_, DischargePhase::settle);
-    snapshot_due(DischargePhase::settle);
-    if (sim_.steps_done() % remove_every == 0) remove_departed();
-    if (sim_.steps_done() % check_every == 0) {
-      const double mean_ke =
-          sim_.kinetic_energy_J() / static_cast<double>(std::max<std::size_t>(1, sim_.num_bodies()));
-      if (mean_ke < settings_.settle_kinetic_energy_J && sim_.time_s() - settle_start > 0.05) {
-        result.settled = true;
-        break;
-      }
-      if (sim_.time_s() - settle_start >= settings_.max_settle_time_s) break;
-    }
-    maybe_progress(obs, DischargePhase::settle, 0.0);
-  }
-  result.settle_end_s = sim_.time_s();
-
-  // ---- rest ----
-  phase_change(DischargePhase::rest);
-  const double rest_end = sim_.time_s() + settings_.rest_time_s;
-  while (sim_.time_s() + 0.5 * dt < rest_end) {
-    sim_.step();
-    if (obs.after_step) obs.after_step(sim_, DischargePhase::rest);
-    snapshot_due(DischargePhase::rest);
-    maybe_progress(obs, DischargePhase::rest,
-                   1.0 - (rest_end - sim_.time_s()) / std::max(settings_.rest_time_s, dt));
-  }
-  result.charge_kg = 0.0;
-  for (std::size_t b = 0; b < sim_.num_bodies(); ++b) {
-    if (sim_.body_position(b).z() >= 0.0) {
-      result.charge_kg += sim_.body_mass(b);
-      ++result.charged_count;
-    }
-  }
-  if (obs.snapshot) obs.snapshot(sim_, DischargePhase::rest);
-
-  // ---- open and discharge ----
-  phase_change(DischargePhase::discharge);
-  removed_mass_kg_ = 0.0;
-  removed_count_ = 0;
-  // Bodies already below the orifice plane before opening (none in a closed silo) do not count.
-  double baseline = discharged_mass_kg();
-  std::uint64_t baseline_count = 0;
-  for (std::size_t b = 0; b < sim_.num_bodies(); ++b)
-    if (sim_.body_position(b).z() < 0.0) ++baseline_count;
-  result.open_time_s = sim_.time_s();
+void SiloDischarge::open_gate() {
   if (settings_.gate == GateOpening::vanish) {
     if (gate_wall_ >= 0) sim_.wall(gate_wall_).set_enabled(false);
     if (gate_plane_ >= 0) sim_.plane(gate_plane_).enabled = false;
@@ -197,61 +116,188 @@ SiloDischargeResult SiloDischarge::run(const Observers& obs) {
     if (gate_wall_ >= 0) sim_.wall(gate_wall_).set_velocity(Vec3(settings_.gate_speed_m_s, 0.0, 0.0));
     if (gate_plane_ >= 0) sim_.plane(gate_plane_).enabled = false;
   }
-  double gate_travel = 0.0;
-  double next_sample = 0.0;
-  double last_change_time = 0.0, last_mass = 0.0;
-  const double charge = result.charge_kg;
-  while (true) {
-    sim_.step();
-    if (obs.after_step) obs.after_step(sim_, DischargePhase::discharge);
-    const double t = sim_.time_s() - result.open_time_s;
-    if (gate_wall_ >= 0 && sim_.wall(gate_wall_).enabled() && settings_.gate == GateOpening::slide) {
-      gate_travel += settings_.gate_speed_m_s * dt;
-      if (gate_travel >= settings_.gate_travel_m) {
-        sim_.wall(gate_wall_).set_velocity(Vec3::Zero());
-        sim_.wall(gate_wall_).set_enabled(false);
-      }
+}
+
+// The procedure as a sequence of phases, each a loop of steps. All that a loop carries from one
+// step to the next lives in members, so that a run stopped at the end of any step (end_of_step)
+// and restored from a checkpoint enters the same loop at the next step and goes on bitwise as if
+// it had not stopped.
+SiloDischargeResult SiloDischarge::run(const Observers& obs) {
+  SiloDischargeResult& result = result_;
+  result.interrupted = false;
+  const double dt = sim_.time_step_s();
+  wall_start_ = last_progress_ = wall_clock_s();
+  steps_at_last_progress_ = sim_.steps_done();
+  progress_phase_ = DischargePhase::done;
+  auto snapshot_due = [&](DischargePhase phase) {
+    if (settings_.snapshot_interval_s <= 0.0 || !obs.snapshot) return;
+    if (sim_.time_s() + 0.5 * dt >= next_snapshot_s_) {
+      obs.snapshot(sim_, phase);
+      next_snapshot_s_ += settings_.snapshot_interval_s;
     }
-    snapshot_due(DischargePhase::discharge);
-    if (sim_.steps_done() % remove_every == 0) remove_departed();
-    if (t + 0.5 * dt >= next_sample) {
-      const double m = discharged_mass_kg() - baseline;
-      const LoadCellSample sample{t, m};
-      result.load_cell.push_back(sample);
-      if (obs.load_cell) obs.load_cell(sample);
-      next_sample += settings_.load_cell_interval_s;
-      if (m > last_mass + 1e-12) {
-        last_mass = m;
-        last_change_time = t;
-      }
-      const double remaining = charge - m;
-      if (remaining <= settings_.empty_fraction * charge + 1e-9 * charge) {
-        result.emptied = true;
-        break;
-      }
-      if (t - last_change_time >= settings_.jam_time_s) {
-        // Flow has stopped. One bean resting in a crease of the hopper's facets is not an arch.
-        if (remaining > settings_.jam_residue_fraction * charge) {
-          result.jammed = true;
-        } else {
-          result.stopped_with_residue = true;
-        }
-        break;
-      }
-      if (t >= settings_.max_discharge_time_s) break;
+  };
+  auto phase_change = [&](DischargePhase phase) {
+    if (obs.phase_change) obs.phase_change(sim_, phase);
+  };
+  auto stop_requested = [&](DischargePhase phase) {
+    if (obs.end_of_step && obs.end_of_step(sim_, phase)) {
+      result.interrupted = true;
+      return true;
     }
-    maybe_progress(obs, DischargePhase::discharge, charge > 0 ? last_mass / charge : 0.0);
+    return false;
+  };
+  const std::uint64_t remove_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.01 / dt));
+  const std::uint64_t check_every = std::max<std::uint64_t>(1, static_cast<std::uint64_t>(0.005 / dt));
+
+  // ---- fill ----
+  if (!started_) {
+    started_ = true;
+    next_snapshot_s_ = sim_.time_s();
+    target_count_ = inserter_.target_count(sim_.shape(bean_shape_).mass_kg);
+    phase_change(DischargePhase::fill);
   }
+  if (phase_ == DischargePhase::fill) {
+    while (!inserter_.done()) {
+      inserter_.insert_due(sim_);
+      snapshot_due(DischargePhase::fill);
+      sim_.step();
+      if (obs.after_step) obs.after_step(sim_, DischargePhase::fill);
+      if (sim_.steps_done() % remove_every == 0) remove_departed();
+      maybe_progress(obs, DischargePhase::fill,
+                     static_cast<double>(inserter_.inserted()) / static_cast<double>(target_count_));
+      if (stop_requested(DischargePhase::fill)) return result;
+    }
+    result.bodies_inserted = inserter_.inserted();
+    result.fill_end_s = sim_.time_s();
+    phase_change(DischargePhase::settle);
+    settle_start_s_ = sim_.time_s();
+    phase_ = DischargePhase::settle;
+  }
+
+  // ---- settle ----
+  if (phase_ == DischargePhase::settle) {
+    while (true) {
+      sim_.step();
+      if (obs.after_step) obs.after_step(sim_, DischargePhase::settle);
+      snapshot_due(DischargePhase::settle);
+      if (sim_.steps_done() % remove_every == 0) remove_departed();
+      if (sim_.steps_done() % check_every == 0) {
+        const double mean_ke =
+            sim_.kinetic_energy_J() / static_cast<double>(std::max<std::size_t>(1, sim_.num_bodies()));
+        if (mean_ke < settings_.settle_kinetic_energy_J && sim_.time_s() - settle_start_s_ > 0.05) {
+          result.settled = true;
+          break;
+        }
+        if (sim_.time_s() - settle_start_s_ >= settings_.max_settle_time_s) break;
+      }
+      maybe_progress(obs, DischargePhase::settle, 0.0);
+      if (stop_requested(DischargePhase::settle)) return result;
+    }
+    result.settle_end_s = sim_.time_s();
+    phase_change(DischargePhase::rest);
+    rest_end_s_ = sim_.time_s() + settings_.rest_time_s;
+    phase_ = DischargePhase::rest;
+  }
+
+  // ---- rest ----
+  if (phase_ == DischargePhase::rest) {
+    while (sim_.time_s() + 0.5 * dt < rest_end_s_) {
+      sim_.step();
+      if (obs.after_step) obs.after_step(sim_, DischargePhase::rest);
+      snapshot_due(DischargePhase::rest);
+      maybe_progress(obs, DischargePhase::rest,
+                     1.0 - (rest_end_s_ - sim_.time_s()) / std::max(settings_.rest_time_s, dt));
+      if (stop_requested(DischargePhase::rest)) return result;
+    }
+    result.charge_kg = 0.0;
+    result.charged_count = 0;
+    for (std::size_t b = 0; b < sim_.num_bodies(); ++b) {
+      if (sim_.body_position(b).z() >= 0.0) {
+        result.charge_kg += sim_.body_mass(b);
+        ++result.charged_count;
+      }
+    }
+    if (obs.snapshot) obs.snapshot(sim_, DischargePhase::rest);
+
+    // ---- open ----
+    phase_change(DischargePhase::discharge);
+    removed_mass_kg_ = 0.0;
+    removed_count_ = 0;
+    // Bodies already below the orifice plane before opening (none in a closed silo) do not count.
+    baseline_kg_ = discharged_mass_kg();
+    baseline_count_ = 0;
+    for (std::size_t b = 0; b < sim_.num_bodies(); ++b)
+      if (sim_.body_position(b).z() < 0.0) ++baseline_count_;
+    result.open_time_s = sim_.time_s();
+    open_gate();
+    gate_travel_m_ = 0.0;
+    next_sample_s_ = 0.0;
+    last_change_time_s_ = 0.0;
+    last_mass_kg_ = 0.0;
+    phase_ = DischargePhase::discharge;
+  }
+
+  // ---- discharge ----
+  if (phase_ == DischargePhase::discharge) {
+    const double charge = result.charge_kg;
+    while (true) {
+      sim_.step();
+      if (obs.after_step) obs.after_step(sim_, DischargePhase::discharge);
+      const double t = sim_.time_s() - result.open_time_s;
+      if (gate_wall_ >= 0 && sim_.wall(gate_wall_).enabled() && settings_.gate == GateOpening::slide) {
+        gate_travel_m_ += settings_.gate_speed_m_s * dt;
+        if (gate_travel_m_ >= settings_.gate_travel_m) {
+          sim_.wall(gate_wall_).set_velocity(Vec3::Zero());
+          sim_.wall(gate_wall_).set_enabled(false);
+        }
+      }
+      snapshot_due(DischargePhase::discharge);
+      if (sim_.steps_done() % remove_every == 0) remove_departed();
+      if (t + 0.5 * dt >= next_sample_s_) {
+        const double m = discharged_mass_kg() - baseline_kg_;
+        const LoadCellSample sample{t, m};
+        result.load_cell.push_back(sample);
+        if (obs.load_cell) obs.load_cell(sample);
+        next_sample_s_ += settings_.load_cell_interval_s;
+        if (m > last_mass_kg_ + 1e-12) {
+          last_mass_kg_ = m;
+          last_change_time_s_ = t;
+        }
+        const double remaining = charge - m;
+        if (remaining <= settings_.empty_fraction * charge + 1e-9 * charge) {
+          result.emptied = true;
+          break;
+        }
+        if (t - last_change_time_s_ >= settings_.jam_time_s) {
+          // Flow has stopped. One bean resting in a crease of the hopper's facets is not an arch.
+          if (remaining > settings_.jam_residue_fraction * charge) {
+            result.jammed = true;
+          } else {
+            result.stopped_with_residue = true;
+          }
+          break;
+        }
+        if (t >= settings_.max_discharge_time_s) break;
+      }
+      maybe_progress(obs, DischargePhase::discharge, charge > 0 ? last_mass_kg_ / charge : 0.0);
+      if (stop_requested(DischargePhase::discharge)) return result;
+    }
+    phase_ = DischargePhase::done;
+  }
+
+  // ---- the account ----
   result.end_time_s = sim_.time_s();
-  result.discharged_kg = last_mass;
-  result.discharge_time_s =
-      result.emptied || result.jammed || result.stopped_with_residue ? last_change_time
-                                                                     : sim_.time_s() - result.open_time_s;
-  result.flow_rate_kg_s = steady_flow_rate(result.load_cell, last_mass);
+  result.discharged_kg = last_mass_kg_;
+  result.discharge_time_s = result.emptied || result.jammed || result.stopped_with_residue
+                                ? last_change_time_s_
+                                : sim_.time_s() - result.open_time_s;
+  result.flow_rate_kg_s = steady_flow_rate(result.load_cell, last_mass_kg_);
   // Bean for bean: what left counts once, whether it was removed below the rig or lies below the
   // orifice plane; what is left lies above it.
-  result.discharged_count = removed_count_ - std::min(removed_count_, baseline_count);
-  std::uint64_t uncounted = baseline_count - std::min(removed_count_, baseline_count);
+  result.discharged_count = removed_count_ - std::min(removed_count_, baseline_count_);
+  result.remaining_count = 0;
+  result.remaining_kg = 0.0;
+  std::uint64_t uncounted = baseline_count_ - std::min(removed_count_, baseline_count_);
   for (std::size_t b = 0; b < sim_.num_bodies(); ++b) {
     if (sim_.body_position(b).z() < 0.0) {
       if (uncounted > 0)
@@ -266,6 +312,68 @@ SiloDischargeResult SiloDischarge::run(const Observers& obs) {
   phase_change(DischargePhase::done);
   if (obs.snapshot) obs.snapshot(sim_, DischargePhase::done);
   return result;
+}
+
+void SiloDischarge::save_state(CheckpointWriter& out) const {
+  out.section("silo procedure");
+  out.value(phase_);
+  out.value(started_);
+  out.value(next_snapshot_s_);
+  inserter_.save_state(out);
+  out.value(target_count_);
+  out.value(settle_start_s_);
+  out.value(rest_end_s_);
+  out.value(removed_mass_kg_);
+  out.value(removed_count_);
+  out.value(baseline_kg_);
+  out.value(baseline_count_);
+  out.value(gate_travel_m_);
+  out.value(next_sample_s_);
+  out.value(last_change_time_s_);
+  out.value(last_mass_kg_);
+  out.section("silo procedure result");
+  const SiloDischargeResult& r = result_;
+  out.value(r.bodies_inserted);
+  out.value(r.charge_kg);
+  out.value(r.fill_end_s);
+  out.value(r.settle_end_s);
+  out.value(r.open_time_s);
+  out.value(r.settled);
+  out.value(r.charged_count);
+  out.array(r.load_cell);
+}
+
+void SiloDischarge::load_state(CheckpointReader& in) {
+  in.section("silo procedure");
+  in.value(phase_);
+  in.expect(phase_ == DischargePhase::fill || phase_ == DischargePhase::settle || phase_ == DischargePhase::rest ||
+                phase_ == DischargePhase::discharge,
+            "the procedure's phase is not one a run can be resumed in");
+  in.value(started_);
+  in.value(next_snapshot_s_);
+  inserter_.load_state(in);
+  in.value(target_count_);
+  in.value(settle_start_s_);
+  in.value(rest_end_s_);
+  in.value(removed_mass_kg_);
+  in.value(removed_count_);
+  in.value(baseline_kg_);
+  in.value(baseline_count_);
+  in.value(gate_travel_m_);
+  in.value(next_sample_s_);
+  in.value(last_change_time_s_);
+  in.value(last_mass_kg_);
+  in.section("silo procedure result");
+  SiloDischargeResult& r = result_;
+  r = SiloDischargeResult{};
+  in.value(r.bodies_inserted);
+  in.value(r.charge_kg);
+  in.value(r.fill_end_s);
+  in.value(r.settle_end_s);
+  in.value(r.open_time_s);
+  in.value(r.settled);
+  in.value(r.charged_count);
+  in.array(r.load_cell);
 }
 
 }  // namespace silo::dem

@@ -218,6 +218,80 @@ TEST_F(SiloCli, SameSeedSameLoadCellRecord) {
   EXPECT_EQ(read(dir_ / "a" / "dem" / "wall_sensors.csv"), read(dir_ / "b" / "dem" / "wall_sensors.csv"));
 }
 
+// A run stopped in the fill and again in the discharge, and resumed each time, writes the same
+// bytes as the run that went through; rows written after the last checkpoint by a run that was
+// killed are dropped on resume.
+TEST_F(SiloCli, ARunStoppedAndResumedTwiceWritesTheSameResultsAsOneThatWentThrough) {
+  const fs::path deck = write_tiny_case(dir_);
+  const fs::path a = dir_ / "a", b = dir_ / "b";
+  ASSERT_EQ(run("dem " + deck.string() + " --out " + a.string()).exit_code, 0);
+
+  const Result first = run("dem " + deck.string() + " --out " + b.string() + " --stop-at 0.01");
+  ASSERT_EQ(first.exit_code, 0) << first.output;
+  EXPECT_NE(first.output.find("in the fill phase"), std::string::npos) << first.output;
+  EXPECT_NE(first.output.find("--resume"), std::string::npos) << first.output;
+  EXPECT_TRUE(fs::exists(b / "dem" / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(b / "dem" / "summary.json"));
+  EXPECT_FALSE(fs::exists(b / "dem" / "mass.csv"));  // incomplete series keep their .partial name
+  EXPECT_TRUE(fs::exists(b / "dem" / "mass.csv.partial"));
+  EXPECT_TRUE(nlohmann::json::parse(read(b / "manifest.json")).contains("interrupted"));
+
+  const Result second = run("dem " + deck.string() + " --out " + b.string() + " --resume --stop-at 0.35");
+  ASSERT_EQ(second.exit_code, 0) << second.output;
+  EXPECT_NE(second.output.find("in the discharge phase"), std::string::npos) << second.output;
+  // As a killed run leaves them: rows after the checkpoint.
+  std::ofstream(b / "dem" / "mass.csv.partial", std::ios::app) << "0.5,99\n";
+  std::ofstream(b / "dem" / "wall_loads.csv.partial", std::ios::app) << "0.5,0.6,1,2,3,4\n";
+
+  const Result third = run("dem " + deck.string() + " --out " + b.string() + " --resume");
+  ASSERT_EQ(third.exit_code, 0) << third.output;
+  for (const char* f :
+       {"mass.csv", "wall_sensors.csv", "wall_loads.csv", "rest_wall_profile.csv", "particles/particles.pvd"})
+    EXPECT_EQ(read(a / "dem" / f), read(b / "dem" / f)) << f;
+  const auto sa = nlohmann::json::parse(read(a / "dem" / "summary.json"));
+  const auto sb = nlohmann::json::parse(read(b / "dem" / "summary.json"));
+  for (const char* key : {"flow_rate_kg_s", "discharge_time_s", "mfi", "mfi_n_wall", "n_particles", "charged_mass_kg",
+                          "remaining_count", "simulated_time_s", "steps", "emptied", "rest"})
+    EXPECT_EQ(sa[key], sb[key]) << key;
+  EXPECT_EQ(sb["run_segments"], 3);
+  EXPECT_GT(sb["wall_clock_s"].get<double>(), 0.0);
+  EXPECT_FALSE(fs::exists(b / "dem" / "checkpoint.bin"));  // a finished run keeps no checkpoint
+  EXPECT_FALSE(fs::exists(b / "dem" / "mass.csv.partial"));
+}
+
+TEST_F(SiloCli, AResumeWithAnotherDeckOrWithoutACheckpointIsRefused) {
+  const fs::path deck = write_tiny_case(dir_);
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(run("dem " + deck.string() + " --out " + out.string() + " --stop-at 0.05").exit_code, 0);
+  const std::string checkpoint = read(out / "dem" / "checkpoint.bin");
+
+  // Another orifice: refused by name, and the run's files are left as they were.
+  const fs::path other = write_tiny_case(dir_ / "other", "", "0.05");
+  const Result changed = run("dem " + other.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(changed.exit_code, 2) << changed.output;
+  EXPECT_NE(changed.output.find("Geometry/Orifice diameter"), std::string::npos) << changed.output;
+  EXPECT_EQ(read(out / "dem" / "checkpoint.bin"), checkpoint);
+
+  // The threads may change: a run's results do not depend on them.
+  const fs::path threads = write_tiny_case(dir_ / "threads", "subsection Run\n  set Threads = 1\nend\n");
+  const Result one_thread = run("dem " + threads.string() + " --out " + out.string() + " --resume --stop-at 0.1");
+  EXPECT_EQ(one_thread.exit_code, 0) << one_thread.output;
+
+  const Result none = run("dem " + deck.string() + " --out " + (dir_ / "empty").string() + " --resume");
+  EXPECT_EQ(none.exit_code, 3) << none.output;
+  EXPECT_NE(none.output.find("checkpoint.bin"), std::string::npos) << none.output;
+
+  // A damaged checkpoint names itself and the section.
+  {
+    std::ofstream damaged(out / "dem" / "checkpoint.bin", std::ios::binary | std::ios::trunc);
+    damaged << checkpoint.substr(0, checkpoint.size() / 3);
+  }
+  const Result truncated = run("dem " + deck.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(truncated.exit_code, 1) << truncated.output;
+  EXPECT_NE(truncated.output.find("truncated"), std::string::npos) << truncated.output;
+  EXPECT_NE(truncated.output.find("checkpoint section"), std::string::npos) << truncated.output;
+}
+
 /// The reference silo (default geometry, 40 mm orifice) with 80 beans and a given wall mesh entry.
 fs::path write_reference_case(const fs::path& dir, const std::string& name, const std::string& wall_mesh) {
   const fs::path deck = dir / name;

@@ -16,6 +16,7 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <initializer_list>
 #include <memory>
@@ -33,6 +34,12 @@ public:
   /// std::runtime_error when the file cannot be opened.
   CsvWriter(std::filesystem::path file, std::vector<std::string> columns,
             const std::vector<std::string>& comments = {});
+  /// Continues the FILE.partial of an interrupted run: keeps its first `bytes` bytes (the header
+  /// and `rows` rows, as bytes_written() and rows_written() were when the run's checkpoint was
+  /// saved), drops what the run wrote after that, and appends. Throws std::runtime_error when
+  /// FILE.partial is missing or shorter than `bytes`, std::invalid_argument for bad columns.
+  static CsvWriter resume(std::filesystem::path file, std::vector<std::string> columns, std::uint64_t bytes,
+                          std::size_t rows);
   /// Closes (see close()) unless the writer is destroyed while an exception unwinds the stack:
   /// then the rows are kept in FILE.partial, which marks the series as incomplete. Never throws;
   /// a failure to close is reported on stderr.
@@ -55,14 +62,20 @@ public:
   /// Flushes, closes and renames FILE.partial to FILE (replacing an older FILE). Throws
   /// std::runtime_error when writing or renaming failed. Calling it again does nothing.
   void close();
+  /// Closes FILE.partial and leaves it under that name: the series is incomplete and goes on in
+  /// a resumed run (resume()). Calling it again, or close() after it, does nothing.
+  void abandon();
 
   const std::filesystem::path& file() const;          ///< the final name, FILE
   const std::filesystem::path& partial_file() const;  ///< FILE.partial, while open
   const std::vector<std::string>& columns() const;
   std::size_t rows_written() const;
+  /// Bytes in the file so far, the header included (all of them on disk after flush()).
+  std::uint64_t bytes_written() const;
   bool is_open() const;
 
 private:
+  CsvWriter() = default;
   void write_row(const double* values, std::size_t count);
 
   struct State;

@@ -17,6 +17,13 @@ struct DemRunOptions {
   std::filesystem::path output_directory;
   bool force = false;
   std::string command_line;
+  std::string case_file;  ///< as given on the command line (empty: the embedded case), for messages
+  /// Continue the run in output_directory from its checkpoint (dem/checkpoint.bin) instead of
+  /// starting one: the deck must be the one the run started with (Run/Threads, Run/Progress
+  /// interval and Output/Checkpoint interval aside).
+  bool resume = false;
+  /// Write a checkpoint and stop once the simulated time reaches this (s; 0: run to the end).
+  double stop_at_s = 0.0;
 };
 
 /// The DEM wall surface of the case: generated from the geometry, or read from the deck's wall mesh

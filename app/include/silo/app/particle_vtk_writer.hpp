@@ -50,14 +50,21 @@ public:
   void write(const ParticleSnapshot& snapshot);
 
   std::size_t snapshots_written() const { return entries_.size(); }
+
+  struct Entry {
+    double time_s;
+    std::string file;  // relative to the directory, as the .pvd lists it
+  };
+  /// The snapshots listed in the collection so far.
+  const std::vector<Entry>& entries() const { return entries_; }
+  /// Continues the series of an interrupted run that had listed `entries` (a resumed run): the
+  /// next snapshot gets the index after theirs. Throws std::logic_error once this writer has
+  /// written a snapshot itself.
+  void resume_after(std::vector<Entry> entries);
   const std::filesystem::path& directory() const { return directory_; }
   std::filesystem::path collection_file() const;  ///< DIR/BASENAME.pvd
 
 private:
-  struct Entry {
-    double time_s;
-    std::string file;  // relative to directory_, as the .pvd lists it
-  };
   void write_collection() const;
 
   std::filesystem::path directory_;

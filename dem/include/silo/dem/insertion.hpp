@@ -42,6 +42,10 @@ public:
   /// The count the target amounts to for bodies of mass `body_mass_kg`.
   std::uint64_t target_count(double body_mass_kg) const;
 
+  /// The counters (checkpoint.hpp); the settings are the set-up.
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
+
 private:
   RainInsertionSettings settings_;
   int shape_;

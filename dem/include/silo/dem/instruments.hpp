@@ -36,6 +36,10 @@ public:
   const std::vector<std::size_t>& triangles() const { return triangles_; }
   int wall() const { return wall_; }
 
+  /// The start of the current interval (checkpoint.hpp); the patch is the set-up.
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
+
 private:
   Vec3 summed_impulse(const Simulation& sim, std::vector<Vec3>* per_triangle) const;
 
@@ -69,6 +73,10 @@ public:
   void start(const Simulation& sim);
   /// The bands' mean loads since start(); an empty interval gives zero loads.
   std::vector<Band> read(const Simulation& sim) const;
+
+  /// The start of the interval (checkpoint.hpp); the bands are the set-up.
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
 
 private:
   int wall_;
@@ -115,7 +123,13 @@ public:
 
   const Result& result() const { return result_; }
 
+  /// The tagged markers and the window so far (checkpoint.hpp).
+  void save_state(CheckpointWriter& out) const;
+  /// A marker layer as save_state wrote it.
+  static MarkerLayer load(CheckpointReader& in);
+
 private:
+  MarkerLayer() = default;
   struct Marker {
     GlobalId id;
     double z0;

@@ -8,6 +8,7 @@
 #include "silo/dem/simulation.hpp"
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,6 +52,9 @@ struct SiloDischargeResult {
   bool jammed = false;
   bool emptied = false;
   bool stopped_with_residue = false;  ///< flow stopped with at most jam_residue_fraction left
+  /// The end-of-step observer stopped the run (to resume later from a checkpoint): the other
+  /// fields hold what was known at that point.
+  bool interrupted = false;
   double discharged_kg = 0.0;
   /// Bean accounting at the end: charged (in the silo, above the orifice plane, when the gate
   /// opened) = discharged (below the plane or removed below the rig) + remaining (still above it).
@@ -78,6 +82,10 @@ public:
     std::function<void(const Simulation&, DischargePhase)> phase_change;
     /// After every time step (instruments with their own cadence).
     std::function<void(const Simulation&, DischargePhase)> after_step;
+    /// At the end of every step of every phase, when the procedure's state is complete (the place
+    /// for a checkpoint: save_state here and the resumed run continues with the next step).
+    /// Returning true stops the run; run() then returns with `interrupted` set.
+    std::function<bool(const Simulation&, DischargePhase)> end_of_step;
   };
 
   /// `gate_wall` is the index of the gate mesh in the simulation (or -1 with no gate, e.g. when
@@ -85,12 +93,23 @@ public:
   SiloDischarge(Simulation& sim, SiloDischargeSettings settings, int bean_shape, int gate_wall,
                 int gate_plane = -1);
 
+  /// Runs the procedure from where it stands: from the start, or from the step after the one
+  /// at which a checkpoint was saved (load_state), until the silo is empty, jammed, at the time
+  /// limit, or stopped by Observers::end_of_step.
   SiloDischargeResult run(const Observers& observers);
+
+  /// The procedure's own state (phase, insertion counters, load cell, clocks of the jam and
+  /// empty checks); the DEM system saves itself (Simulation::save_state).
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
+
+  DischargePhase phase() const { return phase_; }
 
 private:
   double discharged_mass_kg() const;
   void remove_departed();
   void maybe_progress(const Observers& obs, DischargePhase phase, double fraction_done);
+  void open_gate();
 
   Simulation& sim_;
   SiloDischargeSettings settings_;
@@ -98,6 +117,20 @@ private:
   int gate_wall_, gate_plane_;
   double removed_mass_kg_ = 0.0;
   std::uint64_t removed_count_ = 0;
+  // Where the procedure stands: what a checkpoint must hold besides the DEM system.
+  DischargePhase phase_ = DischargePhase::fill;
+  bool started_ = false;  ///< the fill phase has begun
+  double next_snapshot_s_ = 0.0;
+  RainInserter inserter_;
+  std::uint64_t target_count_ = 0;
+  double settle_start_s_ = 0.0;
+  double rest_end_s_ = 0.0;
+  double baseline_kg_ = 0.0;  ///< below the orifice plane before opening (none in a closed silo)
+  std::uint64_t baseline_count_ = 0;
+  double gate_travel_m_ = 0.0;
+  double next_sample_s_ = 0.0;
+  double last_change_time_s_ = 0.0, last_mass_kg_ = 0.0;
+  SiloDischargeResult result_;
   double wall_start_ = 0.0, last_progress_ = 0.0, phase_wall_start_ = 0.0;
   DischargePhase progress_phase_ = DischargePhase::done;
   std::uint64_t steps_at_last_progress_ = 0;

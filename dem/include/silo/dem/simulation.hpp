@@ -24,6 +24,9 @@
 
 namespace silo::dem {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 struct SimulationSettings {
   double time_step_s = 2e-5;
   Vec3 gravity_m_s2 = Vec3(0.0, 0.0, -9.81);
@@ -174,6 +177,15 @@ public:
 
   /// True when the sphere at `centre` with radius r overlaps no sphere (within `gap`).
   bool is_free(const Vec3& centre, double radius_m, double gap_m = 0.0) const;
+
+  // ---- checkpoints (checkpoint.hpp) ---------------------------------------------------------
+  /// Writes everything that changes as the system runs: bodies, spheres, contact histories, the
+  /// neighbour lists, the walls' positions and the wall loads.
+  void save_state(CheckpointWriter& out) const;
+  /// Restores what save_state wrote into a system set up the same way (materials, shapes, walls
+  /// and planes added in the same order, the same time step; CheckpointError otherwise). Stepping
+  /// on gives bitwise the same trajectory as the system that was saved.
+  void load_state(CheckpointReader& in);
 
 private:
   // integrator.cpp

@@ -13,6 +13,9 @@
 
 namespace silo::dem {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 /// Which feature of a triangle is closest to a point.
 enum class TriangleFeature : std::uint8_t { face, edge, vertex };
 
@@ -64,6 +67,11 @@ public:
   /// Changes whenever the wall moves or is switched on or off: what the neighbour search binned
   /// is still valid while the revision is the same.
   std::uint64_t revision() const { return revision_; }
+
+  /// Where the mesh is, how it moves and whether it is on (checkpoint.hpp); the topology is the
+  /// set-up, checked on loading.
+  void save_state(CheckpointWriter& out) const;
+  void load_state(CheckpointReader& in);
 
 private:
   std::string name_;
