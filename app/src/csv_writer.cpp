@@ -68,14 +68,13 @@ CsvWriter CsvWriter::resume(fs::path file, std::vector<std::string> columns, std
   s.columns = std::move(columns);
   std::error_code ec;
   const std::uintmax_t size = fs::file_size(s.partial_file, ec);
-  if (ec)
-    throw std::runtime_error("cannot resume " + s.partial_file.string() + ": " + ec.message());
+  if (ec) throw std::runtime_error("cannot resume " + s.partial_file.string() + ": " + ec.message());
   if (size < bytes)
-    throw std::runtime_error("cannot resume " + s.partial_file.string() + ": it holds " + std::to_string(size) +
-                             " bytes, the checkpoint expects at least " + std::to_string(bytes));
+    throw std::runtime_error("cannot resume " + s.partial_file.string() + ": it holds " +
+                             std::to_string(size) + " bytes, the checkpoint expects at least " +
+                             std::to_string(bytes));
   fs::resize_file(s.partial_file, bytes, ec);  // drop the rows written after the checkpoint
-  if (ec)
-    throw std::runtime_error("cannot resume " + s.partial_file.string() + ": " + ec.message());
+  if (ec) throw std::runtime_error("cannot resume " + s.partial_file.string() + ": " + ec.message());
   s.out.open(s.partial_file, std::ios::out | std::ios::app | std::ios::binary);
   if (!s.out) throw std::runtime_error("cannot open " + s.partial_file.string() + " for writing");
   s.open = true;

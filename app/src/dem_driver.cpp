@@ -4,6 +4,7 @@
 #include "silo/app/manifest.hpp"
 #include "silo/app/output_directory.hpp"
 #include "silo/app/particle_vtk_writer.hpp"
+#include "silo/app/version.hpp"
 #include "silo/dem/checkpoint.hpp"
 #include "silo/dem/instruments.hpp"
 #include "silo/dem/surface_triangulation.hpp"
@@ -274,6 +275,12 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     resume.emplace(checkpoint_in, checkpoint_file.string());
     dem::CheckpointReader& in = *resume;
     in.section("silo dem driver");
+    const std::string written_by = in.text();
+    if (written_by != git_commit())
+      throw std::runtime_error("cannot resume " + out.string() + ": its checkpoint was written by silo commit " +
+                               written_by + ", this binary is commit " + git_commit() +
+                               "; resume with the build that started the run (another build may step "
+                               "differently, and the run would be neither)");
     const std::string deck = in.text();
     const std::string here = results_relevant_parameters(params.as_parsed);
     if (deck != here) {
@@ -540,6 +547,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
       if (!file) throw std::runtime_error("cannot write " + partial.string());
       dem::CheckpointWriter ck(file);
       ck.section("silo dem driver");
+      ck.text(git_commit());
       ck.text(results_relevant_parameters(params.as_parsed));
       ck.value(load_cell.bytes_written());
       ck.value(static_cast<std::uint64_t>(load_cell.rows_written()));

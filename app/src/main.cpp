@@ -32,8 +32,10 @@ int main(int argc, char** argv) {
       ->required();
   dem_cmd->add_flag("--force", force, "Write into a non-empty output folder");
   bool resume = false;
-  dem_cmd->add_flag("--resume", resume,
-                    "Continue the run in --out from its checkpoint (dem/checkpoint.bin), with the same deck")
+  dem_cmd
+      ->add_flag("--resume", resume,
+                 "Continue the run in --out from its checkpoint (dem/checkpoint.bin), with the deck and the "
+                 "build that started it")
       ->excludes("--force");
   double stop_at = 0.0;
   dem_cmd

@@ -38,7 +38,8 @@ void CheckpointWriter::finish() {
   if (!out_) throw CheckpointError("checkpoint: writing failed (disk full?)");
 }
 
-CheckpointReader::CheckpointReader(std::istream& in, std::string source) : in_(in), source_(std::move(source)) {
+CheckpointReader::CheckpointReader(std::istream& in, std::string source)
+    : in_(in), source_(std::move(source)) {
   char m[sizeof magic] = {};
   in_.read(m, sizeof m);
   if (!in_ || std::memcmp(m, magic, sizeof magic) != 0) fail("not a silo checkpoint");
@@ -210,16 +211,17 @@ void Simulation::load_state(CheckpointReader& in) {
   in.section("dem system set-up");
   const auto count = [&](std::size_t here, const char* what) {
     const auto there = in.value<std::uint64_t>();
-    in.expect(there == here, std::string("the checkpoint's system has ") + std::to_string(there) + " " + what +
-                                 ", this one " + std::to_string(here));
+    in.expect(there == here, std::string("the checkpoint's system has ") + std::to_string(there) + " " +
+                                 what + ", this one " + std::to_string(here));
   };
   count(materials_.size(), "materials");
   count(shapes_.size(), "particle shapes");
   count(walls_.size(), "wall meshes");
   count(planes_.size(), "planes");
   const auto dt = in.value<double>();
-  in.expect(dt == settings_.time_step_s, "the checkpoint's time step is " + std::to_string(dt) + " s, this system's " +
-                                             std::to_string(settings_.time_step_s) + " s");
+  in.expect(dt == settings_.time_step_s, "the checkpoint's time step is " + std::to_string(dt) +
+                                             " s, this system's " + std::to_string(settings_.time_step_s) +
+                                             " s");
 
   in.section("dem clock");
   in.value(time_s_);
@@ -254,10 +256,10 @@ void Simulation::load_state(CheckpointReader& in) {
   in.value(next_body_id_);
   const std::size_t nb = body_id_.size();
   in.expect(body_shape_.size() == nb && position_.size() == nb && velocity_.size() == nb &&
-                angular_momentum_.size() == nb && angular_velocity_.size() == nb && orientation_.size() == nb &&
-                mass_.size() == nb && inverse_mass_.size() == nb && inverse_inertia_.size() == nb &&
-                force_.size() == nb && torque_.size() == nb && body_first_sphere_.size() == nb &&
-                body_num_spheres_.size() == nb,
+                angular_momentum_.size() == nb && angular_velocity_.size() == nb &&
+                orientation_.size() == nb && mass_.size() == nb && inverse_mass_.size() == nb &&
+                inverse_inertia_.size() == nb && force_.size() == nb && torque_.size() == nb &&
+                body_first_sphere_.size() == nb && body_num_spheres_.size() == nb,
             "the body arrays differ in length");
   for (const int s : body_shape_)
     in.expect(s >= 0 && s < static_cast<int>(shapes_.size()), "a body of an unknown shape");

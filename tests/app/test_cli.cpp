@@ -281,6 +281,22 @@ TEST_F(SiloCli, AResumeWithAnotherDeckOrWithoutACheckpointIsRefused) {
   EXPECT_EQ(none.exit_code, 3) << none.output;
   EXPECT_NE(none.output.find("checkpoint.bin"), std::string::npos) << none.output;
 
+  // A checkpoint of another build: refused, naming both commits.
+  {
+    const std::string version = run("--version").output;  // "silo X (commit C)"
+    const std::size_t at = version.find("(commit ");
+    ASSERT_NE(at, std::string::npos) << version;
+    const std::string commit = version.substr(at + 8, version.find(')', at) - at - 8);
+    std::string other_build = checkpoint;
+    const std::size_t where = other_build.find(commit);
+    ASSERT_NE(where, std::string::npos);
+    other_build[where] = other_build[where] == '0' ? '1' : '0';
+    std::ofstream(out / "dem" / "checkpoint.bin", std::ios::binary | std::ios::trunc) << other_build;
+    const Result foreign = run("dem " + deck.string() + " --out " + out.string() + " --resume");
+    EXPECT_EQ(foreign.exit_code, 1) << foreign.output;
+    EXPECT_NE(foreign.output.find("written by silo commit"), std::string::npos) << foreign.output;
+  }
+
   // A damaged checkpoint names itself and the section.
   {
     std::ofstream damaged(out / "dem" / "checkpoint.bin", std::ios::binary | std::ios::trunc);

@@ -57,7 +57,8 @@ struct GateBox {
         sim->wall(gate).set_enabled(false);
       }
       sim->step();
-      if (k % 500 == 499) sim->remove_bodies_if([&](std::size_t b) { return sim->body_position(b).z() < 0.005; });
+      if (k % 500 == 499)
+        sim->remove_bodies_if([&](std::size_t b) { return sim->body_position(b).z() < 0.005; });
     }
   }
 

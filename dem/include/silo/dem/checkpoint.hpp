@@ -38,7 +38,7 @@ public:
 /// a pointer is the test that admits them and still rejects std::vector, std::string and pointers.
 template <typename T>
 inline constexpr bool is_checkpoint_bytes_v =
-    std::is_standard_layout_v<T> && std::is_trivially_destructible_v<T> && !std::is_pointer_v<T>;
+    std::is_standard_layout_v<T>&& std::is_trivially_destructible_v<T> && !std::is_pointer_v<T>;
 
 class CheckpointWriter {
 public:
