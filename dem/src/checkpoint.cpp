@@ -177,9 +177,7 @@ void Simulation::save_state(CheckpointWriter& out) const {
   out.array(pair_b_);
   out.array(pair_a_);
   out.array(pair_history_);
-  out.array(pair_force_);
-  out.array(pair_torque_a_);
-  out.array(pair_torque_b_);
+  out.array(pair_load_);
   out.array(reverse_start_);
   out.array(reverse_pair_);
   out.array(pair_group_of_);
@@ -302,9 +300,7 @@ void Simulation::load_state(CheckpointReader& in) {
   in.array(pair_b_);
   in.array(pair_a_);
   in.array(pair_history_);
-  in.array(pair_force_);
-  in.array(pair_torque_a_);
-  in.array(pair_torque_b_);
+  in.array(pair_load_);
   in.array(reverse_start_);
   in.array(reverse_pair_);
   in.array(pair_group_of_);

@@ -92,9 +92,10 @@ void Simulation::compute_forces_with() {
     const double reach = ra + rb;
     const double dist_sq = d.squaredNorm();
     if (dist_sq >= reach * reach) {
-      pair_force_[p].setZero();
-      pair_torque_a_[p].setZero();
-      pair_torque_b_[p].setZero();
+      PairLoad& load = pair_load_[p];
+      load.force.setZero();
+      load.torque_a.setZero();
+      load.torque_b.setZero();
       pair_history_[p] = ContactHistory{};
       continue;
     }
@@ -125,9 +126,10 @@ void Simulation::compute_forces_with() {
     const ContactResult r = Normal::force(k, coeff, history, dt, normal_stiffness);
     const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, r.normal_force_N, normal_stiffness,
                                          history, dt, rolling_damping);
-    pair_force_[p] = r.force;
-    pair_torque_a_[p] = arm_a.cross(r.force) + rolling;
-    pair_torque_b_[p] = arm_b.cross(-r.force) - rolling;
+    PairLoad& load = pair_load_[p];
+    load.force = r.force;
+    load.torque_a = arm_a.cross(r.force) + rolling;
+    load.torque_b = arm_b.cross(-r.force) - rolling;
   }
   stats_.contacts = contacts;
 
@@ -150,13 +152,13 @@ void Simulation::compute_forces_with() {
     const auto s = static_cast<std::size_t>(is);
     Vec3 f = Vec3::Zero(), t = Vec3::Zero();
     for (std::uint32_t p = pair_start_[s]; p < pair_start_[s + 1]; ++p) {
-      f += pair_force_[p];
-      t += pair_torque_a_[p];
+      f += pair_load_[p].force;
+      t += pair_load_[p].torque_a;
     }
     for (std::uint32_t q = reverse_start_[s]; q < reverse_start_[s + 1]; ++q) {
       const std::uint32_t p = reverse_pair_[q];
-      f -= pair_force_[p];
-      t += pair_torque_b_[p];
+      f -= pair_load_[p].force;
+      t += pair_load_[p].torque_b;
     }
 
     const Vec3 x = sphere_position_[s];

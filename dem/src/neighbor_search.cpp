@@ -232,9 +232,7 @@ void Simulation::build_pair_list() {
   std::vector<std::uint32_t> fill(reverse_start_.begin(), reverse_start_.end() - 1);
   for (std::size_t p = 0; p < total; ++p) reverse_pair_[fill[pair_b_[p]]++] = static_cast<std::uint32_t>(p);
 
-  pair_force_.resize(total);
-  pair_torque_a_.resize(total);
-  pair_torque_b_.resize(total);
+  pair_load_.resize(total);
   stats_.pairs = total;
   if (has_clumps_) build_pair_groups();
 }

@@ -162,7 +162,7 @@ public:
   template <typename Visitor>
   void for_each_contact(Visitor&& visit) const {
     for (std::size_t p = 0; p < pair_a_.size(); ++p) {
-      if (pair_force_[p].squaredNorm() > 0.0) visit(pair_a_[p], pair_b_[p], pair_force_[p]);
+      if (pair_load_[p].force.squaredNorm() > 0.0) visit(pair_a_[p], pair_b_[p], pair_load_[p].force);
     }
   }
 
@@ -277,7 +277,12 @@ private:
   std::vector<std::uint32_t> pair_b_;
   std::vector<std::uint32_t> pair_a_;
   std::vector<ContactHistory> pair_history_;
-  std::vector<Vec3> pair_force_, pair_torque_a_, pair_torque_b_;
+  // This step's force of each pair on sphere a and the torques on a and b, side by side: the gather
+  // reads them together, for the reverse pairs from scattered places.
+  struct PairLoad {
+    Vec3 force, torque_a, torque_b;
+  };
+  std::vector<PairLoad> pair_load_;
   std::vector<std::uint32_t> reverse_start_, reverse_pair_;  // pairs in which a sphere is b
   // Clumps only: the pairs between the same two bodies (CSR over groups), and this step's normal
   // of each touching pair (zero when apart), to share the damping among parallel contacts.
