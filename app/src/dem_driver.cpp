@@ -10,11 +10,15 @@
 #include "silo/dem/surface_triangulation.hpp"
 #include "silo/geometry/wall_mesh.hpp"
 
+#include <fcntl.h>
 #include <omp.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <signal.h>
 #include <cmath>
 #include <fstream>
 #include <iostream>
@@ -177,13 +181,13 @@ void write_wall_elements(const dem::Simulation& sim, const std::filesystem::path
 
 namespace {
 
-// Ctrl-C or a SIGTERM (a batch system's time limit) during a run: the run writes a checkpoint at
-// the end of the step and stops; a second signal ends it at once.
+// Ctrl-C, SIGTERM (a batch system's time limit) or SIGHUP (a closed terminal) during a run: the run
+// writes a checkpoint at the end of the step and stops; a second signal ends it at once.
 volatile std::sig_atomic_t stop_signal = 0;
 
 extern "C" void on_stop_signal(int signal_number) {
   if (stop_signal != 0) {
-    std::signal(signal_number, SIG_DFL);
+    std::signal(signal_number, SIG_DFL);  // async-signal-safe: the default action ends the process
     std::raise(signal_number);
     return;
   }
@@ -195,19 +199,56 @@ class StopSignalGuard {
 public:
   StopSignalGuard() {
     stop_signal = 0;
-    old_int_ = std::signal(SIGINT, on_stop_signal);
-    old_term_ = std::signal(SIGTERM, on_stop_signal);
+    struct sigaction action = {};
+    action.sa_handler = on_stop_signal;
+    sigemptyset(&action.sa_mask);
+    action.sa_flags = SA_RESTART;  // the writes in progress go on
+    for (int k = 0; k < 3; ++k) sigaction(signals_[k], &action, &old_[k]);
   }
   ~StopSignalGuard() {
-    std::signal(SIGINT, old_int_);
-    std::signal(SIGTERM, old_term_);
+    for (int k = 0; k < 3; ++k) sigaction(signals_[k], &old_[k], nullptr);
   }
   StopSignalGuard(const StopSignalGuard&) = delete;
   StopSignalGuard& operator=(const StopSignalGuard&) = delete;
 
 private:
-  void (*old_int_)(int) = SIG_DFL;
-  void (*old_term_)(int) = SIG_DFL;
+  static constexpr int signals_[3] = {SIGINT, SIGTERM, SIGHUP};
+  struct sigaction old_[3] = {};
+};
+
+/// Pushes a file's (or a folder's) data from the page cache to the disk: a checkpoint is only as
+/// good as the bytes of the series it refers to, after a power cut too.
+void sync_to_disk(const std::filesystem::path& path) {
+  const int fd = ::open(path.c_str(), O_RDONLY);
+  if (fd < 0) return;
+  ::fsync(fd);
+  ::close(fd);
+}
+
+/// One run per output folder at a time: a second `silo dem` on the folder (a resume started while
+/// the run goes on) would write into the same series. Held until the process ends.
+class OutputFolderLock {
+public:
+  explicit OutputFolderLock(const std::filesystem::path& file) : file_(file) {
+    fd_ = ::open(file.c_str(), O_CREAT | O_RDWR | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw OutputDirectoryError("cannot create " + file.string());
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      throw OutputDirectoryError("another silo run is writing into " + file.parent_path().parent_path().string() +
+                                 " (it holds " + file.string() + "); wait for it or stop it first");
+    }
+  }
+  ~OutputFolderLock() {
+    std::error_code ignored;
+    std::filesystem::remove(file_, ignored);
+    ::close(fd_);
+  }
+  OutputFolderLock(const OutputFolderLock&) = delete;
+  OutputFolderLock& operator=(const OutputFolderLock&) = delete;
+
+private:
+  std::filesystem::path file_;
+  int fd_ = -1;
 };
 
 /// The deck as the checkpoint compares it: every entry but those that cannot change the results.
@@ -251,9 +292,39 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   const std::filesystem::path dem_dir = out / "dem";
   const std::filesystem::path checkpoint_file = dem_dir / "checkpoint.bin";
 
-  // A resumed run reads the checkpoint's first part (what the output files held, the driver's
-  // clocks) before it reopens the files; the rest after the instruments are set up, in the order
-  // the checkpoint was written.
+  // Wall sensors A-E: the silo wall's triangles whose centroid lies on each sensor's patch.
+  std::vector<dem::WallPatchGauge> gauges;
+  {
+    const dem::TriangleMeshWall& wall = sim.wall(model.silo_wall);
+    for (const geometry::WallSensor& sensor : geometry::default_sensors(geo)) {
+      std::vector<std::size_t> triangles;
+      for (std::size_t t = 0; t < wall.num_triangles(); ++t)
+        if (geometry::sensor_contains(geo, sensor, wall.centroid(t))) triangles.push_back(t);
+      if (triangles.empty())
+        throw std::runtime_error("sensor " + sensor.name +
+                                 ": no wall triangle on its patch (mesh too coarse)");
+      gauges.emplace_back(sensor.name, sim, model.silo_wall, std::move(triangles));
+    }
+  }
+  // The settled bed, as the wall model's static load case needs it: the wall loads averaged over
+  // the rest (after settling, before the gate opens), by bands of height, and the global balance of
+  // the walls' vertical force against the charge's weight over the same span.
+  std::vector<double> band_edges;
+  {
+    const double band = params.output.profile_band_height_m;
+    const auto split = [&](double z0, double z1, bool last) {
+      const int n = std::max(1, static_cast<int>(std::ceil((z1 - z0) / band - 1e-9)));
+      for (int k = 0; k < n; ++k) band_edges.push_back(z0 + (z1 - z0) * k / n);
+      if (last) band_edges.push_back(z1);
+    };
+    split(0.0, geo.transition_z_m(), false);
+    split(geo.transition_z_m(), geo.top_z_m(), true);
+  }
+  dem::SiloDischarge procedure(sim, model.procedure, model.bean_shape, model.gate_wall);
+
+  // A resumed run reads the whole checkpoint (what the output files held, the driver's clocks, the
+  // DEM system, the procedure, the instruments) before it touches a file, so that a checkpoint that
+  // does not fit fails with the run's files as they were.
   std::ifstream checkpoint_in;
   std::optional<dem::CheckpointReader> resume;
   struct DriverState {
@@ -266,8 +337,19 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     std::string rest_record;
     std::uint64_t steps_before = 0, segments = 1;
     bool has_rest_profile = false, has_markers = false;
+    std::vector<dem::Vec3> last_impulse;
+    std::optional<dem::WallBandProfile> rest_profile;
+    std::optional<dem::MarkerLayer> markers;
   } restored;
   if (options.resume) {
+    if (std::filesystem::exists(checkpoint_file) && !std::filesystem::exists(dem_dir / "mass.csv.partial") &&
+        std::filesystem::exists(dem_dir / "summary.json")) {
+      // Killed in the last moments of a finished run, between closing its series and removing
+      // the checkpoint: there is nothing left to run.
+      std::filesystem::remove(checkpoint_file);
+      throw OutputDirectoryError("nothing to resume in " + out.string() +
+                                 ": the run has finished (dem/summary.json); its leftover checkpoint is removed");
+    }
     checkpoint_in.open(checkpoint_file, std::ios::binary);
     if (!checkpoint_in)
       throw OutputDirectoryError("cannot resume: no checkpoint " + checkpoint_file.string() +
@@ -314,8 +396,30 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     in.value(restored.has_rest_profile);
     in.value(restored.has_markers);
     ++restored.segments;
+    sim.load_state(in);
+    procedure.load_state(in);
+    in.section("silo dem instruments");
+    in.array(restored.last_impulse);
+    in.expect(restored.last_impulse.size() == sim.num_wall_elements(), "the wall loads cover another wall");
+    for (auto& g : gauges) g.load_state(in);
+    if (restored.has_rest_profile) {
+      restored.rest_profile.emplace(sim, model.silo_wall, band_edges);
+      restored.rest_profile->load_state(in);
+    }
+    if (restored.has_markers) restored.markers.emplace(dem::MarkerLayer::load(in));
+    in.finish();
+    checkpoint_in.close();
   } else {
     prepare_output_directory(out, options.force);
+  }
+  std::filesystem::create_directories(dem_dir);
+  const OutputFolderLock lock(dem_dir / "run.lock");
+  if (!resume) {
+    // A checkpoint of an earlier run in a folder reused with --force belongs to that run.
+    for (const char* stale : {"checkpoint.bin", "checkpoint.bin.partial"}) {
+      if (std::filesystem::remove(dem_dir / stale))
+        std::cerr << "silo: removed the earlier run's dem/" << stale << " (--force)\n";
+    }
   }
   RunManifest manifest(options.command_line);
   manifest.set("case_file", params.source);
@@ -329,7 +433,6 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   std::cerr << "silo: " << model.stiffness_note << "\n";
   std::cerr << "silo: " << omp_get_max_threads() << " threads, seed " << params.run.seed << "\n";
 
-  std::filesystem::create_directories(dem_dir);
   const std::vector<std::string> mass_columns{"time_s", "discharged_kg"};
   CsvWriter load_cell =
       resume ? CsvWriter::resume(dem_dir / "mass.csv", mass_columns, restored.mass_bytes, restored.mass_rows)
@@ -343,20 +446,6 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     if (resume) vtk->resume_after(restored.snapshots);
   }
 
-  // Wall sensors A-E: the silo wall's triangles whose centroid lies on each sensor's patch.
-  std::vector<dem::WallPatchGauge> gauges;
-  {
-    const dem::TriangleMeshWall& wall = sim.wall(model.silo_wall);
-    for (const geometry::WallSensor& sensor : geometry::default_sensors(geo)) {
-      std::vector<std::size_t> triangles;
-      for (std::size_t t = 0; t < wall.num_triangles(); ++t)
-        if (geometry::sensor_contains(geo, sensor, wall.centroid(t))) triangles.push_back(t);
-      if (triangles.empty())
-        throw std::runtime_error("sensor " + sensor.name +
-                                 ": no wall triangle on its patch (mesh too coarse)");
-      gauges.emplace_back(sensor.name, sim, model.silo_wall, std::move(triangles));
-    }
-  }
   std::vector<std::string> sensor_columns{"time_s"};
   for (const auto& g : gauges) sensor_columns.push_back(g.name() + "_Pa");
   for (const auto& g : gauges) sensor_columns.push_back(g.name() + "_shear_Pa");
@@ -400,7 +489,8 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   const double window = params.output.wall_load_window_s;
   double window_start = resume ? restored.window_start : sim.time_s();
   double next_window = resume ? restored.next_window : window_start + window;  // a fixed schedule: no drift
-  std::vector<dem::Vec3> last_impulse(sim.num_wall_elements(), dem::Vec3::Zero());
+  std::vector<dem::Vec3> last_impulse =
+      resume ? restored.last_impulse : std::vector<dem::Vec3>(sim.num_wall_elements(), dem::Vec3::Zero());
   const auto flush_window = [&](const dem::Simulation& s) {
     const auto& impulses = s.wall_impulses();
     if (last_impulse.size() < impulses.size()) last_impulse.resize(impulses.size(), dem::Vec3::Zero());
@@ -412,21 +502,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     }
     window_start = s.time_s();
   };
-  // The settled bed, as the wall model's static load case needs it: the wall loads averaged over
-  // the rest (after settling, before the gate opens), by bands of height, and the global balance of
-  // the walls' vertical force against the charge's weight over the same span.
-  std::vector<double> band_edges;
-  {
-    const double band = params.output.profile_band_height_m;
-    const auto split = [&](double z0, double z1, bool last) {
-      const int n = std::max(1, static_cast<int>(std::ceil((z1 - z0) / band - 1e-9)));
-      for (int k = 0; k < n; ++k) band_edges.push_back(z0 + (z1 - z0) * k / n);
-      if (last) band_edges.push_back(z1);
-    };
-    split(0.0, geo.transition_z_m(), false);
-    split(geo.transition_z_m(), geo.top_z_m(), true);
-  }
-  std::optional<dem::WallBandProfile> rest_profile;
+  std::optional<dem::WallBandProfile> rest_profile = std::move(restored.rest_profile);
   dem::Vec3 rest_start_impulse = restored.rest_start_impulse;
   double rest_start_s = restored.rest_start_s;
   const auto total_wall_impulse = [](const dem::Simulation& s) {
@@ -467,8 +543,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
                    {"profile", "dem/rest_wall_profile.csv"}};
   };
 
-  std::optional<dem::MarkerLayer> markers;
-  dem::SiloDischarge procedure(sim, model.procedure, model.bean_shape, model.gate_wall);
+  std::optional<dem::MarkerLayer> markers = std::move(restored.markers);
   dem::SiloDischarge::Observers observers;
   double last_snapshot_time = restored.last_snapshot_time;
   observers.snapshot = [&](const dem::Simulation& s, dem::DischargePhase) {
@@ -540,6 +615,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     load_cell.flush();
     sensors.flush();
     wall_loads.flush();
+    for (const CsvWriter* w : {&load_cell, &sensors, &wall_loads}) sync_to_disk(w->partial_file());
     std::filesystem::path partial = checkpoint_file;
     partial += ".partial";
     {
@@ -586,26 +662,14 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
       file.close();
       if (!file) throw std::runtime_error("cannot write " + partial.string());
     }
+    sync_to_disk(partial);
     std::filesystem::rename(partial, checkpoint_file);
+    sync_to_disk(dem_dir);  // the rename itself
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cerr << "silo: checkpoint at t = " << s.time_s() << " s simulated: " << checkpoint_file.string() << " ("
               << std::filesystem::file_size(checkpoint_file) / 1000000 << " MB, " << took << " s)\n";
   };
   if (resume) {
-    dem::CheckpointReader& in = *resume;
-    sim.load_state(in);
-    procedure.load_state(in);
-    in.section("silo dem instruments");
-    in.array(last_impulse);
-    in.expect(last_impulse.size() == sim.num_wall_elements(), "the wall loads cover another wall");
-    for (auto& g : gauges) g.load_state(in);
-    if (restored.has_rest_profile) {
-      rest_profile.emplace(sim, model.silo_wall, band_edges);
-      rest_profile->load_state(in);
-    }
-    if (restored.has_markers) markers.emplace(dem::MarkerLayer::load(in));
-    in.finish();
-    checkpoint_in.close();
     std::cerr << "silo: resumed from " << checkpoint_file.string() << " at t = " << sim.time_s()
               << " s simulated, in the " << dem::to_string(procedure.phase()) << " phase\n";
   }
@@ -642,9 +706,23 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     manifest.finish(out / "manifest.json");
     std::cout << "silo dem: " << how << " at t = " << sim.time_s() << " s simulated, in the "
               << dem::to_string(procedure.phase()) << " phase; checkpoint " << checkpoint_file.string() << "\n";
-    std::cout << "  continue with: silo dem " << (options.case_file.empty() ? "" : options.case_file + " ") << "--out "
-              << out.string() << " --resume\n";
-    return stop_signal != 0 ? 128 + stop_signal : 0;
+    const auto quoted = [](const std::string& text) {
+      return text.find_first_of(" \t'\"\\$") == std::string::npos ? text : "'" + text + "'";
+    };
+    std::cout << "  continue with: silo dem " << (options.case_file.empty() ? "" : quoted(options.case_file) + " ")
+              << "--out " << quoted(out.string())
+              << (options.seed_override > 0 ? " --seed " + std::to_string(options.seed_override) : "")
+              << " --resume\n";
+    if (stop_signal != 0) {
+      // Die of the signal, as the caller expects of a process it signalled (a shell loop stops).
+      std::cout.flush();
+      std::cerr.flush();
+      const int signal_number = stop_signal;
+      std::signal(signal_number, SIG_DFL);
+      std::raise(signal_number);
+      return 128 + signal_number;
+    }
+    return 0;
   }
   if (sim.time_s() > window_start) flush_window(sim);
   load_cell.close();

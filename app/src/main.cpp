@@ -90,6 +90,7 @@ int main(int argc, char** argv) {
       options.force = force;
       options.command_line = command.str();
       options.case_file = case_file;
+      if (dem_cmd->count("--seed") > 0) options.seed_override = seed_override;
       options.resume = resume;
       options.stop_at_s = stop_at;
       return silo::app::run_dem_case(params, options);

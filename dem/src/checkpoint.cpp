@@ -76,8 +76,26 @@ void CheckpointReader::finish() { section(end_mark); }
 
 // ---- walls -----------------------------------------------------------------------------------
 
+namespace {
+
+/// FNV-1a over the bytes of an array: a fingerprint of a mesh's set-up.
+template <typename T>
+std::uint64_t fingerprint(const std::vector<T>& v, std::uint64_t h = 0xcbf29ce484222325ull) {
+  const auto* bytes = reinterpret_cast<const unsigned char*>(v.data());
+  for (std::size_t i = 0; i < v.size() * sizeof(T); ++i) h = (h ^ bytes[i]) * 0x100000001b3ull;
+  return h;
+}
+
+}  // namespace
+
+std::uint64_t TriangleMeshWall::shape_fingerprint() const {
+  // What a rigid translation leaves alone: the topology, the normals, the areas and the regions.
+  return fingerprint(regions_, fingerprint(areas_, fingerprint(normals_, fingerprint(triangles_))));
+}
+
 void TriangleMeshWall::save_state(CheckpointWriter& out) const {
   out.text(name_);
+  out.value(shape_fingerprint());
   out.value(static_cast<std::uint64_t>(triangles_.size()));
   out.array(vertices_);
   out.value(velocity_);
@@ -88,6 +106,8 @@ void TriangleMeshWall::save_state(CheckpointWriter& out) const {
 void TriangleMeshWall::load_state(CheckpointReader& in) {
   const std::string name = in.text();
   in.expect(name == name_, "wall '" + name + "' where this system has '" + name_ + "'");
+  in.expect(in.value<std::uint64_t>() == shape_fingerprint(),
+            "wall '" + name_ + "' has another mesh than the one the run started with");
   in.expect(in.value<std::uint64_t>() == triangles_.size(), "wall '" + name_ + "' has another mesh");
   std::vector<Vec3> vertices;
   in.array(vertices);

@@ -82,54 +82,64 @@ void Simulation::compute_forces_with() {
     }
     return count;
   };
+  // By first sphere a (the pairs are in CSR form by a): a's own share of its pairs is summed here,
+  // in pair order, into sphere_force_ / sphere_torque_; the partners' shares wait in pair_load_
+  // for the gather below. Pairs apart add nothing (and adding a zero would change no bit: the sums
+  // start at +0 and are never -0).
+  const auto num_spheres_i = static_cast<std::int64_t>(num_spheres());
   std::uint64_t contacts = 0;
 #pragma omp parallel for schedule(static) reduction(+ : contacts) if (num_pairs > parallel_threshold)
-  for (std::int64_t ip = 0; ip < num_pairs; ++ip) {
-    const auto p = static_cast<std::size_t>(ip);
-    const std::uint32_t a = pair_a_[p], b = pair_b_[p];
-    const Vec3 d = sphere_position_[a] - sphere_position_[b];
-    const double ra = sphere_radius_[a], rb = sphere_radius_[b];
-    const double reach = ra + rb;
-    const double dist_sq = d.squaredNorm();
-    if (dist_sq >= reach * reach) {
-      PairLoad& load = pair_load_[p];
-      load.force.setZero();
-      load.torque_a.setZero();
-      load.torque_b.setZero();
-      pair_history_[p] = ContactHistory{};
-      continue;
-    }
-    ++contacts;
-    const double dist = std::sqrt(dist_sq);
-    const Vec3 n = d / dist;
-    const double overlap = reach - dist;
-    const std::uint32_t body_a = sphere_body_[a], body_b = sphere_body_[b];
-    // Contact point in the middle of the overlap.
-    const Vec3 arm_a = -(ra - 0.5 * overlap) * n;
-    const Vec3 arm_b = (rb - 0.5 * overlap) * n;
-    ContactKinematics k;
-    k.normal = n;
-    k.overlap_m = overlap;
-    k.relative_velocity = (sphere_velocity_[a] + angular_velocity_[body_a].cross(arm_a)) -
-                          (sphere_velocity_[b] + angular_velocity_[body_b].cross(arm_b));
-    k.relative_angular_velocity = angular_velocity_[body_a] - angular_velocity_[body_b];
-    k.effective_radius_m = ra * rb / reach;
-    const double ma = mass_[body_a], mb = mass_[body_b];
-    k.effective_mass_kg = ma * mb / (ma + mb);
-    if (has_clumps_) k.effective_mass_kg /= parallel_pair_contacts(p, n);
-    const double ia = rolling_inertia_of(ma, ra), ib = rolling_inertia_of(mb, rb);
-    k.rolling_inertia_kg_m2 = ia * ib / (ia + ib);
+  for (std::int64_t ia = 0; ia < num_spheres_i; ++ia) {
+    const auto a = static_cast<std::uint32_t>(ia);
+    Vec3 f_a = Vec3::Zero(), t_a = Vec3::Zero();
+    for (std::uint32_t p = pair_start_[a]; p < pair_start_[a + 1]; ++p) {
+      const std::uint32_t b = pair_b_[p];
+      const Vec3 d = sphere_position_[a] - sphere_position_[b];
+      const double ra = sphere_radius_[a], rb = sphere_radius_[b];
+      const double reach = ra + rb;
+      const double dist_sq = d.squaredNorm();
+      if (dist_sq >= reach * reach) {
+        PairLoad& load = pair_load_[p];
+        load.force.setZero();
+        load.torque_b.setZero();
+        pair_history_[p] = ContactHistory{};
+        continue;
+      }
+      ++contacts;
+      const double dist = std::sqrt(dist_sq);
+      const Vec3 n = d / dist;
+      const double overlap = reach - dist;
+      const std::uint32_t body_a = sphere_body_[a], body_b = sphere_body_[b];
+      // Contact point in the middle of the overlap.
+      const Vec3 arm_a = -(ra - 0.5 * overlap) * n;
+      const Vec3 arm_b = (rb - 0.5 * overlap) * n;
+      ContactKinematics k;
+      k.normal = n;
+      k.overlap_m = overlap;
+      k.relative_velocity = (sphere_velocity_[a] + angular_velocity_[body_a].cross(arm_a)) -
+                            (sphere_velocity_[b] + angular_velocity_[body_b].cross(arm_b));
+      k.relative_angular_velocity = angular_velocity_[body_a] - angular_velocity_[body_b];
+      k.effective_radius_m = ra * rb / reach;
+      const double ma = mass_[body_a], mb = mass_[body_b];
+      k.effective_mass_kg = ma * mb / (ma + mb);
+      if (has_clumps_) k.effective_mass_kg /= parallel_pair_contacts(p, n);
+      const double ia_roll = rolling_inertia_of(ma, ra), ib_roll = rolling_inertia_of(mb, rb);
+      k.rolling_inertia_kg_m2 = ia_roll * ib_roll / (ia_roll + ib_roll);
 
-    const PairCoefficients& coeff = pair_table_(sphere_material_[a], sphere_material_[b]);
-    double normal_stiffness = 0.0;
-    ContactHistory& history = pair_history_[p];
-    const ContactResult r = Normal::force(k, coeff, history, dt, normal_stiffness);
-    const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, r.normal_force_N, normal_stiffness,
-                                         history, dt, rolling_damping);
-    PairLoad& load = pair_load_[p];
-    load.force = r.force;
-    load.torque_a = arm_a.cross(r.force) + rolling;
-    load.torque_b = arm_b.cross(-r.force) - rolling;
+      const PairCoefficients& coeff = pair_table_(sphere_material_[a], sphere_material_[b]);
+      double normal_stiffness = 0.0;
+      ContactHistory& history = pair_history_[p];
+      const ContactResult r = Normal::force(k, coeff, history, dt, normal_stiffness);
+      const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, r.normal_force_N, normal_stiffness,
+                                           history, dt, rolling_damping);
+      PairLoad& load = pair_load_[p];
+      load.force = r.force;
+      load.torque_b = arm_b.cross(-r.force) - rolling;
+      f_a += r.force;
+      t_a += arm_a.cross(r.force) + rolling;
+    }
+    sphere_force_[a] = f_a;
+    sphere_torque_[a] = t_a;
   }
   stats_.contacts = contacts;
 
@@ -144,17 +154,12 @@ void Simulation::compute_forces_with() {
     }
     return count;
   };
-  const auto num_spheres_i = static_cast<std::int64_t>(num_spheres());
   constexpr int slots = max_wall_contacts_per_sphere;
   std::uint64_t wall_contacts = 0, dropped = 0;
 #pragma omp parallel for schedule(static) reduction(+ : wall_contacts, dropped) if (num_spheres_i > parallel_threshold)
   for (std::int64_t is = 0; is < num_spheres_i; ++is) {
     const auto s = static_cast<std::size_t>(is);
-    Vec3 f = Vec3::Zero(), t = Vec3::Zero();
-    for (std::uint32_t p = pair_start_[s]; p < pair_start_[s + 1]; ++p) {
-      f += pair_load_[p].force;
-      t += pair_load_[p].torque_a;
-    }
+    Vec3 f = sphere_force_[s], t = sphere_torque_[s];  // its own pairs' share (above)
     for (std::uint32_t q = reverse_start_[s]; q < reverse_start_[s + 1]; ++q) {
       const std::uint32_t p = reverse_pair_[q];
       f -= pair_load_[p].force;

@@ -12,6 +12,10 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 using namespace silo_cli_test;
 
@@ -259,6 +263,27 @@ TEST_F(SiloCli, ARunStoppedAndResumedTwiceWritesTheSameResultsAsOneThatWentThrou
   EXPECT_FALSE(fs::exists(b / "dem" / "mass.csv.partial"));
 }
 
+// A fresh run in a folder reused with --force drops the earlier run's checkpoint (it would graft
+// that run onto this one's series); a checkpoint left behind by a run that finished resumes nothing.
+TEST_F(SiloCli, AFinishedOrReplacedRunLeavesNoCheckpointToResume) {
+  const fs::path deck = write_tiny_case(dir_);
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(run("dem " + deck.string() + " --out " + out.string() + " --stop-at 0.3").exit_code, 0);
+  const std::string checkpoint = read(out / "dem" / "checkpoint.bin");
+  const Result fresh = run("dem " + deck.string() + " --out " + out.string() + " --force");
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.output;
+  EXPECT_NE(fresh.output.find("removed the earlier run's dem/checkpoint.bin"), std::string::npos) << fresh.output;
+  EXPECT_FALSE(fs::exists(out / "dem" / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(out / "dem" / "run.lock"));
+
+  std::ofstream(out / "dem" / "checkpoint.bin", std::ios::binary) << checkpoint;  // as a kill at the end leaves it
+  const Result finished = run("dem " + deck.string() + " --out " + out.string() + " --resume");
+  EXPECT_EQ(finished.exit_code, 3) << finished.output;
+  EXPECT_NE(finished.output.find("the run has finished"), std::string::npos) << finished.output;
+  EXPECT_FALSE(fs::exists(out / "dem" / "checkpoint.bin"));
+  EXPECT_TRUE(fs::exists(out / "dem" / "summary.json"));
+}
+
 TEST_F(SiloCli, AResumeWithAnotherDeckOrWithoutACheckpointIsRefused) {
   const fs::path deck = write_tiny_case(dir_);
   const fs::path out = dir_ / "run";
@@ -295,6 +320,21 @@ TEST_F(SiloCli, AResumeWithAnotherDeckOrWithoutACheckpointIsRefused) {
     const Result foreign = run("dem " + deck.string() + " --out " + out.string() + " --resume");
     EXPECT_EQ(foreign.exit_code, 1) << foreign.output;
     EXPECT_NE(foreign.output.find("written by silo commit"), std::string::npos) << foreign.output;
+  }
+
+  // A second run on a folder that a run is writing into is refused, whatever it asks for.
+  {
+    std::ofstream(out / "dem" / "checkpoint.bin", std::ios::binary | std::ios::trunc) << checkpoint;
+    const int fd = ::open((out / "dem" / "run.lock").c_str(), O_CREAT | O_RDWR, 0644);
+    ASSERT_GE(fd, 0);
+    ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+    const Result busy = run("dem " + deck.string() + " --out " + out.string() + " --resume");
+    EXPECT_EQ(busy.exit_code, 3) << busy.output;
+    EXPECT_NE(busy.output.find("another silo run is writing into"), std::string::npos) << busy.output;
+    const Result forced = run("dem " + deck.string() + " --out " + out.string() + " --force");
+    EXPECT_EQ(forced.exit_code, 3) << forced.output;
+    ::close(fd);
+    EXPECT_EQ(read(out / "dem" / "checkpoint.bin"), checkpoint);
   }
 
   // A damaged checkpoint names itself and the section.

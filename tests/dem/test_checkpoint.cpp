@@ -136,6 +136,29 @@ TEST(Checkpoint, AnotherSystemATruncatedFileAndAnotherFormatAreRefusedByName) {
     EXPECT_NE(std::string(e.what()).find("particle shapes"), std::string::npos) << e.what();
   }
 
+  // The same counts, another mesh: a wider gate (a translated one would be the same mesh).
+  std::istringstream in_mesh(bytes);
+  {
+    auto settings = testing::small_box_settings(2e-5, 0.1);
+    Simulation sim(settings);
+    const int m = sim.add_material({"bean", 1200.0, 5e7, 0.138});
+    const int w = sim.add_material(testing::acrylic());
+    sim.set_interaction(m, m, {0.4, 0.3, 0.05});
+    sim.set_interaction(m, w, {0.4, 0.27, 0.04});
+    sim.add_wall(TriangleMeshWall("sides", testing::cylinder_inner_surface(0.04, 0.1, 24, 8), w));
+    sim.add_wall(TriangleMeshWall("gate", testing::flat_square(0.12, 6, 0.02), w));
+    sim.add_plane(testing::floor_plane(w));
+    sim.add_shape(make_sphere_shape(0.008, 1200.0, m));
+    sim.add_shape(make_three_sphere_bean(0.0146, 0.0087, 0.0097, 1200.0, m));
+    CheckpointReader r(in_mesh, "test checkpoint");
+    try {
+      sim.load_state(r);
+      FAIL() << "a checkpoint of a system with another gate mesh was accepted";
+    } catch (const CheckpointError& e) {
+      EXPECT_NE(std::string(e.what()).find("another mesh"), std::string::npos) << e.what();
+    }
+  }
+
   GateBox twin;
   std::istringstream in2(bytes.substr(0, bytes.size() / 2));
   try {

@@ -277,10 +277,10 @@ private:
   std::vector<std::uint32_t> pair_b_;
   std::vector<std::uint32_t> pair_a_;
   std::vector<ContactHistory> pair_history_;
-  // This step's force of each pair on sphere a and the torques on a and b, side by side: the gather
-  // reads them together, for the reverse pairs from scattered places.
+  // This step's force of each pair on sphere a and its torque on sphere b, side by side: the gather
+  // of b reads them together, from scattered places (a's share is summed in the pair loop).
   struct PairLoad {
-    Vec3 force, torque_a, torque_b;
+    Vec3 force, torque_b;
   };
   std::vector<PairLoad> pair_load_;
   std::vector<std::uint32_t> reverse_start_, reverse_pair_;  // pairs in which a sphere is b

@@ -72,6 +72,8 @@ public:
   /// set-up, checked on loading.
   void save_state(CheckpointWriter& out) const;
   void load_state(CheckpointReader& in);
+  /// A hash of the mesh's shape (topology, normals, areas, regions): what moving it leaves alone.
+  std::uint64_t shape_fingerprint() const;
 
 private:
   std::string name_;
