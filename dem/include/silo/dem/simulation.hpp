@@ -6,9 +6,10 @@
 //   contact forces    (contact_forces.cpp)   particle-particle pairs, then per sphere its walls
 //   integration       (integrator.cpp)       kicks, drift, free rotation, sphere placement
 //
-// Determinism: every parallel loop writes only to the elements it owns (pair forces go to a
-// per-pair array and are gathered per sphere in a fixed order; wall impulses are summed serially
-// from per-sphere slots), so a run is bitwise identical for any number of threads.
+// Determinism: every parallel loop writes only to the elements it owns (the pair loop runs over
+// first spheres and sums their share in pair order; the second sphere's share goes to a per-pair
+// array, gathered per sphere in a fixed order; wall impulses are summed serially from per-sphere
+// slots), so a run is bitwise identical for any number of threads.
 #pragma once
 
 #include "silo/dem/contact/contact_law_factory.hpp"
