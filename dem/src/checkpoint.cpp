@@ -4,6 +4,7 @@
 #include "silo/dem/simulation.hpp"
 
 #include <cstring>
+#include <type_traits>
 
 namespace silo::dem {
 namespace {
@@ -126,6 +127,107 @@ void TriangleMeshWall::load_state(CheckpointReader& in) {
 // Derived set-up (the pair table of contact coefficients, the element numbering of the walls)
 // is left as the freshly built system has it.
 
+/// The mutable state in the order of the stream, one list for saving and loading: Self is a const
+/// Simulation with a CheckpointWriter, a Simulation with a CheckpointReader.
+template <typename Self, typename Io>
+void Simulation::transfer_state(Self& self, Io& io) {
+  constexpr bool saving = std::is_same_v<Io, CheckpointWriter>;
+  io.section("dem clock");
+  io.value(self.time_s_);
+  io.value(self.steps_);
+  io.value(self.lists_valid_);
+  io.value(self.forces_valid_);
+
+  io.section("dem walls");
+  for (auto& w : self.walls_) {
+    if constexpr (saving)
+      w.save_state(io);
+    else
+      w.load_state(io);
+  }
+  for (auto& p : self.planes_) {
+    io.value(p.point_m);
+    io.value(p.normal);
+    io.value(p.velocity);
+    io.value(p.enabled);
+  }
+
+  io.section("dem bodies");
+  io.array(self.body_id_);
+  io.array(self.body_shape_);
+  io.array(self.position_);
+  io.array(self.velocity_);
+  io.array(self.angular_momentum_);
+  io.array(self.angular_velocity_);
+  io.array(self.orientation_);
+  io.array(self.mass_);
+  io.array(self.inverse_mass_);
+  io.array(self.inverse_inertia_);
+  io.array(self.force_);
+  io.array(self.torque_);
+  io.array(self.body_first_sphere_);
+  io.array(self.body_num_spheres_);
+  io.value(self.next_body_id_);
+
+  io.section("dem spheres");
+  io.array(self.sphere_body_);
+  io.array(self.sphere_offset_);
+  io.array(self.sphere_radius_);
+  io.array(self.sphere_material_);
+  io.array(self.sphere_id_);
+  io.array(self.sphere_position_);
+  io.array(self.sphere_velocity_);
+  io.array(self.sphere_force_);
+  io.array(self.sphere_torque_);
+  io.array(self.sphere_position_at_build_);
+  io.array(self.wall_slots_);
+  io.array(self.wall_slot_count_);
+  io.value(self.next_sphere_id_);
+
+  io.section("dem neighbour search");
+  io.value(self.skin_);
+  io.value(self.cell_size_);
+  io.value(self.inverse_cell_size_);
+  io.value(self.cells_);
+  io.value(self.grid_ready_);
+  io.value(self.history_saved_);
+  io.array(self.cell_start_);
+  io.array(self.cell_spheres_);
+  io.array(self.sphere_cell_);
+  io.value(self.rebuilds_since_reorder_);
+  io.value(self.wall_displacement_since_build_);
+  io.array(self.pair_start_);
+  io.array(self.pair_b_);
+  io.array(self.pair_a_);
+  io.array(self.pair_history_);
+  io.array(self.pair_load_);
+  io.array(self.reverse_start_);
+  io.array(self.reverse_pair_);
+  io.array(self.pair_group_of_);
+  io.array(self.pair_group_start_);
+  io.array(self.pair_group_members_);
+  io.array(self.pair_touch_normal_);
+  io.array(self.body_wall_start_);
+  io.array(self.body_wall_sphere_);
+  io.array(self.body_wall_normal_);
+  io.array(self.saved_start_);
+  io.array(self.saved_partner_);
+  io.array(self.saved_history_);
+  io.array(self.cell_triangle_start_);
+  io.array(self.cell_triangles_);
+  io.value(self.walls_binned_);
+  io.array(self.binned_wall_revision_);
+  io.array(self.wall_enabled_at_build_);
+  io.array(self.candidate_start_);
+  io.array(self.candidate_element_);
+
+  io.section("dem wall loads");
+  io.array(self.wall_impulse_);
+  io.array(self.wall_force_);
+  io.value(self.impulse_window_s_);
+  io.value(self.stats_);
+}
+
 void Simulation::save_state(CheckpointWriter& out) const {
   out.section("dem system set-up");
   out.value(static_cast<std::uint64_t>(materials_.size()));
@@ -133,96 +235,7 @@ void Simulation::save_state(CheckpointWriter& out) const {
   out.value(static_cast<std::uint64_t>(walls_.size()));
   out.value(static_cast<std::uint64_t>(planes_.size()));
   out.value(settings_.time_step_s);
-
-  out.section("dem clock");
-  out.value(time_s_);
-  out.value(steps_);
-  out.value(lists_valid_);
-  out.value(forces_valid_);
-
-  out.section("dem walls");
-  for (const auto& w : walls_) w.save_state(out);
-  for (const auto& p : planes_) {
-    out.value(p.point_m);
-    out.value(p.normal);
-    out.value(p.velocity);
-    out.value(p.enabled);
-  }
-
-  out.section("dem bodies");
-  out.array(body_id_);
-  out.array(body_shape_);
-  out.array(position_);
-  out.array(velocity_);
-  out.array(angular_momentum_);
-  out.array(angular_velocity_);
-  out.array(orientation_);
-  out.array(mass_);
-  out.array(inverse_mass_);
-  out.array(inverse_inertia_);
-  out.array(force_);
-  out.array(torque_);
-  out.array(body_first_sphere_);
-  out.array(body_num_spheres_);
-  out.value(next_body_id_);
-
-  out.section("dem spheres");
-  out.array(sphere_body_);
-  out.array(sphere_offset_);
-  out.array(sphere_radius_);
-  out.array(sphere_material_);
-  out.array(sphere_id_);
-  out.array(sphere_position_);
-  out.array(sphere_velocity_);
-  out.array(sphere_force_);
-  out.array(sphere_torque_);
-  out.array(sphere_position_at_build_);
-  out.array(wall_slots_);
-  out.array(wall_slot_count_);
-  out.value(next_sphere_id_);
-
-  out.section("dem neighbour search");
-  out.value(skin_);
-  out.value(cell_size_);
-  out.value(inverse_cell_size_);
-  out.value(cells_);
-  out.value(grid_ready_);
-  out.value(history_saved_);
-  out.array(cell_start_);
-  out.array(cell_spheres_);
-  out.array(sphere_cell_);
-  out.value(rebuilds_since_reorder_);
-  out.value(wall_displacement_since_build_);
-  out.array(pair_start_);
-  out.array(pair_b_);
-  out.array(pair_a_);
-  out.array(pair_history_);
-  out.array(pair_load_);
-  out.array(reverse_start_);
-  out.array(reverse_pair_);
-  out.array(pair_group_of_);
-  out.array(pair_group_start_);
-  out.array(pair_group_members_);
-  out.array(pair_touch_normal_);
-  out.array(body_wall_start_);
-  out.array(body_wall_sphere_);
-  out.array(body_wall_normal_);
-  out.array(saved_start_);
-  out.array(saved_partner_);
-  out.array(saved_history_);
-  out.array(cell_triangle_start_);
-  out.array(cell_triangles_);
-  out.value(walls_binned_);
-  out.array(binned_wall_revision_);
-  out.array(wall_enabled_at_build_);
-  out.array(candidate_start_);
-  out.array(candidate_element_);
-
-  out.section("dem wall loads");
-  out.array(wall_impulse_);
-  out.array(wall_force_);
-  out.value(impulse_window_s_);
-  out.value(stats_);
+  transfer_state(*this, out);
 }
 
 void Simulation::load_state(CheckpointReader& in) {
@@ -241,37 +254,8 @@ void Simulation::load_state(CheckpointReader& in) {
                                              " s, this system's " + std::to_string(settings_.time_step_s) +
                                              " s");
 
-  in.section("dem clock");
-  in.value(time_s_);
-  in.value(steps_);
-  in.value(lists_valid_);
-  in.value(forces_valid_);
+  transfer_state(*this, in);
 
-  in.section("dem walls");
-  for (auto& w : walls_) w.load_state(in);
-  for (auto& p : planes_) {
-    in.value(p.point_m);
-    in.value(p.normal);
-    in.value(p.velocity);
-    in.value(p.enabled);
-  }
-
-  in.section("dem bodies");
-  in.array(body_id_);
-  in.array(body_shape_);
-  in.array(position_);
-  in.array(velocity_);
-  in.array(angular_momentum_);
-  in.array(angular_velocity_);
-  in.array(orientation_);
-  in.array(mass_);
-  in.array(inverse_mass_);
-  in.array(inverse_inertia_);
-  in.array(force_);
-  in.array(torque_);
-  in.array(body_first_sphere_);
-  in.array(body_num_spheres_);
-  in.value(next_body_id_);
   const std::size_t nb = body_id_.size();
   in.expect(body_shape_.size() == nb && position_.size() == nb && velocity_.size() == nb &&
                 angular_momentum_.size() == nb && angular_velocity_.size() == nb &&
@@ -279,23 +263,8 @@ void Simulation::load_state(CheckpointReader& in) {
                 inverse_inertia_.size() == nb && force_.size() == nb && torque_.size() == nb &&
                 body_first_sphere_.size() == nb && body_num_spheres_.size() == nb,
             "the body arrays differ in length");
-  for (const int s : body_shape_)
-    in.expect(s >= 0 && s < static_cast<int>(shapes_.size()), "a body of an unknown shape");
-
-  in.section("dem spheres");
-  in.array(sphere_body_);
-  in.array(sphere_offset_);
-  in.array(sphere_radius_);
-  in.array(sphere_material_);
-  in.array(sphere_id_);
-  in.array(sphere_position_);
-  in.array(sphere_velocity_);
-  in.array(sphere_force_);
-  in.array(sphere_torque_);
-  in.array(sphere_position_at_build_);
-  in.array(wall_slots_);
-  in.array(wall_slot_count_);
-  in.value(next_sphere_id_);
+  for (const int shape : body_shape_)
+    in.expect(shape >= 0 && shape < static_cast<int>(shapes_.size()), "a body of an unknown shape");
   const std::size_t ns = sphere_body_.size();
   in.expect(sphere_offset_.size() == ns && sphere_radius_.size() == ns && sphere_material_.size() == ns &&
                 sphere_id_.size() == ns && sphere_position_.size() == ns && sphere_velocity_.size() == ns &&
@@ -303,49 +272,6 @@ void Simulation::load_state(CheckpointReader& in) {
                 sphere_position_at_build_.size() == ns && wall_slot_count_.size() == ns &&
                 wall_slots_.size() == ns * max_wall_contacts_per_sphere,
             "the sphere arrays differ in length");
-
-  in.section("dem neighbour search");
-  in.value(skin_);
-  in.value(cell_size_);
-  in.value(inverse_cell_size_);
-  in.value(cells_);
-  in.value(grid_ready_);
-  in.value(history_saved_);
-  in.array(cell_start_);
-  in.array(cell_spheres_);
-  in.array(sphere_cell_);
-  in.value(rebuilds_since_reorder_);
-  in.value(wall_displacement_since_build_);
-  in.array(pair_start_);
-  in.array(pair_b_);
-  in.array(pair_a_);
-  in.array(pair_history_);
-  in.array(pair_load_);
-  in.array(reverse_start_);
-  in.array(reverse_pair_);
-  in.array(pair_group_of_);
-  in.array(pair_group_start_);
-  in.array(pair_group_members_);
-  in.array(pair_touch_normal_);
-  in.array(body_wall_start_);
-  in.array(body_wall_sphere_);
-  in.array(body_wall_normal_);
-  in.array(saved_start_);
-  in.array(saved_partner_);
-  in.array(saved_history_);
-  in.array(cell_triangle_start_);
-  in.array(cell_triangles_);
-  in.value(walls_binned_);
-  in.array(binned_wall_revision_);
-  in.array(wall_enabled_at_build_);
-  in.array(candidate_start_);
-  in.array(candidate_element_);
-
-  in.section("dem wall loads");
-  in.array(wall_impulse_);
-  in.array(wall_force_);
-  in.value(impulse_window_s_);
-  in.value(stats_);
   in.expect(wall_impulse_.size() == num_wall_elements() && wall_force_.size() == num_wall_elements(),
             "the wall loads are for another number of wall elements");
 }

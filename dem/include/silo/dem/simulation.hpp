@@ -213,6 +213,9 @@ private:
   void snapshot_body_wall_normals();
 
   void check_time_step();
+  // checkpoint.cpp: what save_state and load_state move, in the stream's order
+  template <typename Self, typename Io>
+  static void transfer_state(Self& self, Io& io);
   void apply_sphere_permutation(const std::vector<std::uint32_t>& new_to_old_body);
 
   SimulationSettings settings_;
