@@ -101,4 +101,21 @@ inline SimulationSettings small_box_settings(double dt, double half_extent = 0.2
   return s;
 }
 
+/// Every body's id, position, velocity, angular momentum and angular velocity, then every wall
+/// element's impulse and moment impulse: what two runs that claim to be the same must agree on bitwise.
+inline std::vector<double> dynamic_state(const Simulation& sim) {
+  std::vector<double> s;
+  for (std::size_t b = 0; b < sim.num_bodies(); ++b) {
+    s.push_back(static_cast<double>(sim.body_id(b)));
+    for (const Vec3* v : {&sim.body_position(b), &sim.body_velocity(b), &sim.body_angular_momentum(b),
+                          &sim.body_angular_velocity(b)})
+      for (int i = 0; i < 3; ++i) s.push_back((*v)[i]);
+  }
+  for (const auto& e : sim.wall_impulses()) {
+    for (int i = 0; i < 3; ++i) s.push_back(e.impulse_N_s[i]);
+    for (int i = 0; i < 3; ++i) s.push_back(e.moment_impulse_N_m_s[i]);
+  }
+  return s;
+}
+
 }  // namespace silo::dem::testing

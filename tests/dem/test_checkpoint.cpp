@@ -78,17 +78,9 @@ struct GateBox {
   }
 
   std::vector<double> state() const {
-    std::vector<double> s{sim->time_s(), static_cast<double>(sim->steps_done())};
-    for (std::size_t b = 0; b < sim->num_bodies(); ++b) {
-      s.push_back(static_cast<double>(sim->body_id(b)));
-      for (int i = 0; i < 3; ++i) s.push_back(sim->body_position(b)[i]);
-      for (int i = 0; i < 3; ++i) s.push_back(sim->body_velocity(b)[i]);
-      for (int i = 0; i < 3; ++i) s.push_back(sim->body_angular_momentum(b)[i]);
-    }
-    for (const auto& e : sim->wall_impulses()) {
-      for (int i = 0; i < 3; ++i) s.push_back(e.impulse_N_s[i]);
-      for (int i = 0; i < 3; ++i) s.push_back(e.moment_impulse_N_m_s[i]);
-    }
+    std::vector<double> s = testing::dynamic_state(*sim);
+    s.push_back(sim->time_s());
+    s.push_back(static_cast<double>(sim->steps_done()));
     s.push_back(sim->wall(gate).vertices()[0].x());
     s.push_back(static_cast<double>(sim->neighbor_statistics().rebuilds));
     return s;

@@ -38,15 +38,7 @@ std::vector<double> rain_into_a_box(std::uint64_t seed, int threads) {
     clumps.insert_due(sim);
     sim.step();
   }
-  std::vector<double> state;
-  for (std::size_t b = 0; b < sim.num_bodies(); ++b) {
-    state.push_back(static_cast<double>(sim.body_id(b)));
-    for (int i = 0; i < 3; ++i) state.push_back(sim.body_position(b)[i]);
-    for (int i = 0; i < 3; ++i) state.push_back(sim.body_angular_velocity(b)[i]);
-  }
-  for (const auto& e : sim.wall_impulses()) {
-    for (int i = 0; i < 3; ++i) state.push_back(e.impulse_N_s[i]);
-  }
+  std::vector<double> state = testing::dynamic_state(sim);
   omp_set_num_threads(saved);
   return state;
 }
