@@ -459,7 +459,8 @@ std::vector<Measurement> run_bed(const ReferenceCase& rc, const Options& o) {
     m.particle_steps = static_cast<double>(sim.num_bodies()) * static_cast<double>(o.steps);
     m.wall_s = wall;
     m.extra = "contacts=" + std::to_string(st.contacts) + " pairs=" + std::to_string(st.pairs) +
-              " wall_candidates=" + std::to_string(st.wall_candidates) + " wall_contacts=" + std::to_string(st.wall_contacts) +
+              " wall_candidates=" + std::to_string(st.wall_candidates) +
+              " wall_contacts=" + std::to_string(st.wall_contacts) +
               " rebuilds=" + std::to_string(st.rebuilds - rebuilds0) + " same_state_as_first=" + same +
               " setup_wall_s=" + format_g(bed.setup_wall_s, 4) + " settled=" + (bed.settled ? "yes" : "no");
     m.note = std::to_string(st.contacts) + " contacts, " + std::to_string(st.rebuilds - rebuilds0) +

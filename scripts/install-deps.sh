@@ -12,6 +12,7 @@ packages=(
   libgtest-dev        # unit and physics tests
   libcli11-dev        # the silo command line
   nlohmann-json3-dev  # manifest.json and summaries
+  clang-format        # the format check of scripts/test.sh
 )
 
 missing=()

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the whole test suite:
+#   0. every C++ source formatted as .clang-format says (clang-format 14, Debian 12's);
 #   1. the full build with warnings as errors, all GoogleTest suites through ctest;
 #   2. the deal.II-free unit tests again under AddressSanitizer and UndefinedBehaviorSanitizer
 #      (all of dem/ and meshes/ but the bed-scale column test, too slow there).
@@ -8,6 +9,9 @@ root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
 
 scripts/install-deps.sh
+
+echo "== format (clang-format --dry-run --Werror)"
+git ls-files -z '*.cpp' '*.hpp' | xargs -0 clang-format --dry-run --Werror
 
 echo "== build (Release, -Werror)"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DSILO_WERROR=ON > /dev/null

@@ -15,11 +15,11 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <signal.h>
 #include <algorithm>
 #include <chrono>
-#include <csignal>
-#include <signal.h>
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -39,7 +39,8 @@ dem::SurfaceTriangulation wall_surface(const CaseParameters& params) {
   }
   const std::size_t misplaced = geometry::assign_wall_regions(surface, geo);
   if (misplaced > 0)
-    std::cerr << "silo: warning: " << misplaced << " triangles of the wall mesh lie, by the Geometry section, "
+    std::cerr << "silo: warning: " << misplaced
+              << " triangles of the wall mesh lie, by the Geometry section, "
               << "in the other region than their tag\n";
   return surface;
 }
@@ -234,8 +235,9 @@ public:
     if (fd_ < 0) throw OutputDirectoryError("cannot create " + file.string());
     if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
       ::close(fd_);
-      throw OutputDirectoryError("another silo run is writing into " + file.parent_path().parent_path().string() +
-                                 " (it holds " + file.string() + "); wait for it or stop it first");
+      throw OutputDirectoryError("another silo run is writing into " +
+                                 file.parent_path().parent_path().string() + " (it holds " + file.string() +
+                                 "); wait for it or stop it first");
     }
   }
   ~OutputFolderLock() {
@@ -263,7 +265,8 @@ std::string results_relevant_parameters(const nlohmann::json& as_parsed) {
 }
 
 /// The first entry where two decks differ: its "Section/Entry" path and how it differs.
-std::pair<std::string, std::string> first_difference(const nlohmann::json& checkpoint, const nlohmann::json& deck,
+std::pair<std::string, std::string> first_difference(const nlohmann::json& checkpoint,
+                                                     const nlohmann::json& deck,
                                                      const std::string& path = "") {
   if (checkpoint.is_object() && deck.is_object()) {
     for (const auto& [key, value] : checkpoint.items()) {
@@ -273,10 +276,12 @@ std::pair<std::string, std::string> first_difference(const nlohmann::json& check
       if (!d.first.empty()) return d;
     }
     for (const auto& [key, value] : deck.items())
-      if (!checkpoint.contains(key)) return {path.empty() ? key : path + "/" + key, "the run's deck does not have it"};
+      if (!checkpoint.contains(key))
+        return {path.empty() ? key : path + "/" + key, "the run's deck does not have it"};
     return {};
   }
-  if (checkpoint != deck) return {path, "the run started with " + checkpoint.dump() + ", this deck has " + deck.dump()};
+  if (checkpoint != deck)
+    return {path, "the run started with " + checkpoint.dump() + ", this deck has " + deck.dump()};
   return {};
 }
 
@@ -347,20 +352,23 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
       // Killed in the last moments of a finished run, between closing its series and removing
       // the checkpoint: there is nothing left to run.
       std::filesystem::remove(checkpoint_file);
-      throw OutputDirectoryError("nothing to resume in " + out.string() +
-                                 ": the run has finished (dem/summary.json); its leftover checkpoint is removed");
+      throw OutputDirectoryError(
+          "nothing to resume in " + out.string() +
+          ": the run has finished (dem/summary.json); its leftover checkpoint is removed");
     }
     checkpoint_in.open(checkpoint_file, std::ios::binary);
     if (!checkpoint_in)
-      throw OutputDirectoryError("cannot resume: no checkpoint " + checkpoint_file.string() +
-                                 " (a run writes one every Output/Checkpoint interval, and when it is stopped)");
+      throw OutputDirectoryError(
+          "cannot resume: no checkpoint " + checkpoint_file.string() +
+          " (a run writes one every Output/Checkpoint interval, and when it is stopped)");
     resume.emplace(checkpoint_in, checkpoint_file.string());
     dem::CheckpointReader& in = *resume;
     in.section("silo dem driver");
     const std::string written_by = in.text();
     if (written_by != git_commit())
-      throw std::runtime_error("cannot resume " + out.string() + ": its checkpoint was written by silo commit " +
-                               written_by + ", this binary is commit " + git_commit() +
+      throw std::runtime_error("cannot resume " + out.string() +
+                               ": its checkpoint was written by silo commit " + written_by +
+                               ", this binary is commit " + git_commit() +
                                "; resume with the build that started the run (another build may step "
                                "differently, and the run would be neither)");
     const std::string deck = in.text();
@@ -482,10 +490,11 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   CsvWriter wall_loads =
       resume ? CsvWriter::resume(dem_dir / "wall_loads.csv", wall_load_columns, restored.wall_load_bytes,
                                  restored.wall_load_rows)
-             : CsvWriter(dem_dir / "wall_loads.csv", wall_load_columns,
-                         {"Impulse of the beans on each wall element (wall_elements.csv) over consecutive windows",
-                          "of simulated time; elements with no contact in a window are left out. The mean",
-                          "traction over any union of windows is the summed impulse / (duration * area)."});
+             : CsvWriter(
+                   dem_dir / "wall_loads.csv", wall_load_columns,
+                   {"Impulse of the beans on each wall element (wall_elements.csv) over consecutive windows",
+                    "of simulated time; elements with no contact in a window are left out. The mean",
+                    "traction over any union of windows is the summed impulse / (duration * area)."});
   const double window = params.output.wall_load_window_s;
   double window_start = resume ? restored.window_start : sim.time_s();
   double next_window = resume ? restored.next_window : window_start + window;  // a fixed schedule: no drift
@@ -523,24 +532,27 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
          "shear_down_Pa = wall friction along the downward meridian, force_z_N = vertical force (up +)."});
     for (const auto& b : bands) {
       const double region = 0.5 * (b.z_bottom_m + b.z_top_m) < geo.transition_z_m() ? 1.0 : 0.0;
-      profile.add_row({b.z_bottom_m, b.z_top_m, region, b.area_m2, b.normal_Pa, b.shear_down_Pa, b.force_z_N});
+      profile.add_row(
+          {b.z_bottom_m, b.z_top_m, region, b.area_m2, b.normal_Pa, b.shear_down_Pa, b.force_z_N});
     }
     profile.close();
     const double surface = dem::bed_surface_height_m(s, 2.0 * model.bean_diameter_m);
     const double volume = geo.inner_volume_below(std::min(surface, geo.top_z_m()));
     const double mass = s.total_mass_kg();
     const double weight = mass * params.integration.gravity_m_s2;
-    const dem::Vec3 wall_force =
-        duration > 0.0 ? dem::Vec3((total_wall_impulse(s) - rest_start_impulse) / duration) : dem::Vec3::Zero();
-    rest_record = {{"duration_s", duration},
-                   {"bed_surface_z_m", surface},
-                   {"bed_surface_note", "mean over cells of 2 bean diameters of the highest bean top"},
-                   {"bed_mass_kg", mass},
-                   {"bulk_density_kg_m3", volume > 0.0 ? mass / volume : 0.0},
-                   {"bed_weight_N", weight},
-                   {"wall_support_z_N", -wall_force.z()},
-                   {"wall_support_note", "upward force of all walls and the gate on the beans, mean over the rest"},
-                   {"profile", "dem/rest_wall_profile.csv"}};
+    const dem::Vec3 wall_force = duration > 0.0
+                                     ? dem::Vec3((total_wall_impulse(s) - rest_start_impulse) / duration)
+                                     : dem::Vec3::Zero();
+    rest_record = {
+        {"duration_s", duration},
+        {"bed_surface_z_m", surface},
+        {"bed_surface_note", "mean over cells of 2 bean diameters of the highest bean top"},
+        {"bed_mass_kg", mass},
+        {"bulk_density_kg_m3", volume > 0.0 ? mass / volume : 0.0},
+        {"bed_weight_N", weight},
+        {"wall_support_z_N", -wall_force.z()},
+        {"wall_support_note", "upward force of all walls and the gate on the beans, mean over the rest"},
+        {"profile", "dem/rest_wall_profile.csv"}};
   };
 
   std::optional<dem::MarkerLayer> markers = std::move(restored.markers);
@@ -666,8 +678,8 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     std::filesystem::rename(partial, checkpoint_file);
     sync_to_disk(dem_dir);  // the rename itself
     const double took = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    std::cerr << "silo: checkpoint at t = " << s.time_s() << " s simulated: " << checkpoint_file.string() << " ("
-              << std::filesystem::file_size(checkpoint_file) / 1000000 << " MB, " << took << " s)\n";
+    std::cerr << "silo: checkpoint at t = " << s.time_s() << " s simulated: " << checkpoint_file.string()
+              << " (" << std::filesystem::file_size(checkpoint_file) / 1000000 << " MB, " << took << " s)\n";
   };
   if (resume) {
     std::cerr << "silo: resumed from " << checkpoint_file.string() << " at t = " << sim.time_s()
@@ -705,12 +717,14 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
                                     " s simulated; resume with --resume (dem/checkpoint.bin)");
     manifest.finish(out / "manifest.json");
     std::cout << "silo dem: " << how << " at t = " << sim.time_s() << " s simulated, in the "
-              << dem::to_string(procedure.phase()) << " phase; checkpoint " << checkpoint_file.string() << "\n";
+              << dem::to_string(procedure.phase()) << " phase; checkpoint " << checkpoint_file.string()
+              << "\n";
     const auto quoted = [](const std::string& text) {
       return text.find_first_of(" \t'\"\\$") == std::string::npos ? text : "'" + text + "'";
     };
-    std::cout << "  continue with: silo dem " << (options.case_file.empty() ? "" : quoted(options.case_file) + " ")
-              << "--out " << quoted(out.string())
+    std::cout << "  continue with: silo dem "
+              << (options.case_file.empty() ? "" : quoted(options.case_file) + " ") << "--out "
+              << quoted(out.string())
               << (options.seed_override > 0 ? " --seed " + std::to_string(options.seed_override) : "")
               << " --resume\n";
     if (stop_signal != 0) {
@@ -790,11 +804,11 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   std::filesystem::remove(checkpoint_file, no_checkpoint);
 
   std::cout << "silo dem: " << result.bodies_inserted << " beans (" << result.charge_kg << " kg), "
-            << (result.jammed                 ? "JAMMED"
-                : result.emptied              ? "emptied"
-                : result.stopped_with_residue ? "emptied but for a residue of " +
-                                                    std::to_string(result.remaining_count) + " beans,"
-                                              : "stopped at the time limit")
+            << (result.jammed    ? "JAMMED"
+                : result.emptied ? "emptied"
+                : result.stopped_with_residue
+                    ? "emptied but for a residue of " + std::to_string(result.remaining_count) + " beans,"
+                    : "stopped at the time limit")
             << " after " << result.discharge_time_s << " s of discharge, flow rate " << result.flow_rate_kg_s
             << " kg/s\n";
   std::cout << "silo dem: outputs in " << std::filesystem::absolute(out).string() << "\n";

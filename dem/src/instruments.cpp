@@ -72,7 +72,8 @@ WallBandProfile::WallBandProfile(const Simulation& sim, int wall, std::vector<do
     : wall_(wall), edges_(std::move(band_edges_m)) {
   if (edges_.size() < 2) throw std::invalid_argument("WallBandProfile: fewer than two band edges");
   for (std::size_t i = 1; i < edges_.size(); ++i)
-    if (!(edges_[i] > edges_[i - 1])) throw std::invalid_argument("WallBandProfile: band edges must increase");
+    if (!(edges_[i] > edges_[i - 1]))
+      throw std::invalid_argument("WallBandProfile: band edges must increase");
   const TriangleMeshWall& mesh = sim.wall(wall_);
   band_of_triangle_.assign(mesh.num_triangles(), -1);
   for (std::size_t t = 0; t < mesh.num_triangles(); ++t) {
@@ -107,7 +108,8 @@ std::vector<WallBandProfile::Band> WallBandProfile::read(const Simulation& sim) 
     const auto band = static_cast<std::size_t>(k);
     bands[band].area_m2 += mesh.area(t);
     if (!(interval > 0.0)) continue;
-    const Vec3 force = (sim.wall_impulses()[sim.wall_element(wall_, t)].impulse_N_s - start_impulse_[t]) / interval;
+    const Vec3 force =
+        (sim.wall_impulses()[sim.wall_element(wall_, t)].impulse_N_s - start_impulse_[t]) / interval;
     // The face normal points towards the particles: they push along -n.
     const Vec3& n = mesh.face_normal(t);
     normal[band] += -force.dot(n);
@@ -135,7 +137,8 @@ double bed_surface_height_m(const Simulation& sim, double cell_m, double z_min_m
     const Vec3& x = sim.body_position(b);
     if (x.z() < z_min_m) continue;
     const double top = x.z() + sim.shape(sim.body_shape(b)).bounding_radius_m;
-    const std::pair<long, long> cell{std::lround(std::floor(x.x() / cell_m)), std::lround(std::floor(x.y() / cell_m))};
+    const std::pair<long, long> cell{std::lround(std::floor(x.x() / cell_m)),
+                                     std::lround(std::floor(x.y() / cell_m))};
     const auto [it, inserted] = highest.emplace(cell, top);
     if (!inserted) it->second = std::max(it->second, top);
   }

@@ -52,7 +52,8 @@ void Simulation::drift(double dt) {
     TriangleMeshWall& w = walls_[iw];
     // A mesh switched on since the lists were built has no candidates yet (one switched off
     // keeps its candidates until the next rebuild; the force loop skips them).
-    if (w.enabled() && iw < wall_enabled_at_build_.size() && !wall_enabled_at_build_[iw]) lists_valid_ = false;
+    if (w.enabled() && iw < wall_enabled_at_build_.size() && !wall_enabled_at_build_[iw])
+      lists_valid_ = false;
     if (w.velocity().squaredNorm() > 0.0) {
       w.translate(dt * w.velocity());
       wall_step = std::max(wall_step, dt * w.velocity().norm());

@@ -185,7 +185,8 @@ std::size_t assign_wall_regions(silo::dem::SurfaceTriangulation& surface, const 
     }
     for (std::size_t t = 0; t < surface.triangles.size(); ++t) {
       const int tag = surface.region[t];
-      if (tag < 0 || static_cast<std::size_t>(tag) >= wall_region.size() || wall_region[static_cast<std::size_t>(tag)] < 0) {
+      if (tag < 0 || static_cast<std::size_t>(tag) >= wall_region.size() ||
+          wall_region[static_cast<std::size_t>(tag)] < 0) {
         const std::string name = tag >= 0 && static_cast<std::size_t>(tag) < surface.region_names.size()
                                      ? surface.region_names[static_cast<std::size_t>(tag)]
                                      : std::to_string(tag);

@@ -181,8 +181,9 @@ TEST_F(SiloCli, ANarrowOrificeJams) {
 // it jams. The classification changes nothing else: the same run, the same beans left.
 TEST_F(SiloCli, AFlowThatStopsWithLittleLeftIsAResidueNotAJam) {
   // A nearly flat hopper (10 deg) with rough, rolling-resistant walls keeps most beans back.
-  const std::string rough = "subsection Geometry\n  set Hopper angle = 10\nend\n"
-                            "subsection Particle-wall\n  set Friction = 0.8\n  set Rolling friction = 0.3\nend\n";
+  const std::string rough =
+      "subsection Geometry\n  set Hopper angle = 10\nend\n"
+      "subsection Particle-wall\n  set Friction = 0.8\n  set Rolling friction = 0.3\nend\n";
   auto summary_of = [&](const std::string& name, const std::string& extra) {
     const fs::path deck = write_tiny_case(dir_ / name, rough + extra, "0.03");
     const Result r = run("dem " + deck.string() + " --out " + (dir_ / name / "run").string());
@@ -190,8 +191,7 @@ TEST_F(SiloCli, AFlowThatStopsWithLittleLeftIsAResidueNotAJam) {
     return nlohmann::json::parse(read(dir_ / name / "run" / "dem" / "summary.json"));
   };
   const auto strict = summary_of("strict", "");  // Jam residue fraction 0.01
-  const double share =
-      strict["remaining_mass_kg"].get<double>() / strict["charged_mass_kg"].get<double>();
+  const double share = strict["remaining_mass_kg"].get<double>() / strict["charged_mass_kg"].get<double>();
   ASSERT_GT(share, 0.01) << strict.dump();  // the case must stop with beans left (measured 62 of 80)
   ASSERT_LT(share, 0.9) << strict.dump();   // and with some gone
   EXPECT_TRUE(strict["jammed"].get<bool>());
@@ -254,8 +254,9 @@ TEST_F(SiloCli, ARunStoppedAndResumedTwiceWritesTheSameResultsAsOneThatWentThrou
     EXPECT_EQ(read(a / "dem" / f), read(b / "dem" / f)) << f;
   const auto sa = nlohmann::json::parse(read(a / "dem" / "summary.json"));
   const auto sb = nlohmann::json::parse(read(b / "dem" / "summary.json"));
-  for (const char* key : {"flow_rate_kg_s", "discharge_time_s", "mfi", "mfi_n_wall", "n_particles", "charged_mass_kg",
-                          "remaining_count", "simulated_time_s", "steps", "emptied", "rest"})
+  for (const char* key :
+       {"flow_rate_kg_s", "discharge_time_s", "mfi", "mfi_n_wall", "n_particles", "charged_mass_kg",
+        "remaining_count", "simulated_time_s", "steps", "emptied", "rest"})
     EXPECT_EQ(sa[key], sb[key]) << key;
   EXPECT_EQ(sb["run_segments"], 3);
   EXPECT_GT(sb["wall_clock_s"].get<double>(), 0.0);
@@ -272,11 +273,13 @@ TEST_F(SiloCli, AFinishedOrReplacedRunLeavesNoCheckpointToResume) {
   const std::string checkpoint = read(out / "dem" / "checkpoint.bin");
   const Result fresh = run("dem " + deck.string() + " --out " + out.string() + " --force");
   ASSERT_EQ(fresh.exit_code, 0) << fresh.output;
-  EXPECT_NE(fresh.output.find("removed the earlier run's dem/checkpoint.bin"), std::string::npos) << fresh.output;
+  EXPECT_NE(fresh.output.find("removed the earlier run's dem/checkpoint.bin"), std::string::npos)
+      << fresh.output;
   EXPECT_FALSE(fs::exists(out / "dem" / "checkpoint.bin"));
   EXPECT_FALSE(fs::exists(out / "dem" / "run.lock"));
 
-  std::ofstream(out / "dem" / "checkpoint.bin", std::ios::binary) << checkpoint;  // as a kill at the end leaves it
+  std::ofstream(out / "dem" / "checkpoint.bin", std::ios::binary)
+      << checkpoint;  // as a kill at the end leaves it
   const Result finished = run("dem " + deck.string() + " --out " + out.string() + " --resume");
   EXPECT_EQ(finished.exit_code, 3) << finished.output;
   EXPECT_NE(finished.output.find("the run has finished"), std::string::npos) << finished.output;
@@ -299,7 +302,8 @@ TEST_F(SiloCli, AResumeWithAnotherDeckOrWithoutACheckpointIsRefused) {
 
   // The threads may change: a run's results do not depend on them.
   const fs::path threads = write_tiny_case(dir_ / "threads", "subsection Run\n  set Threads = 1\nend\n");
-  const Result one_thread = run("dem " + threads.string() + " --out " + out.string() + " --resume --stop-at 0.1");
+  const Result one_thread =
+      run("dem " + threads.string() + " --out " + out.string() + " --resume --stop-at 0.1");
   EXPECT_EQ(one_thread.exit_code, 0) << one_thread.output;
 
   const Result none = run("dem " + deck.string() + " --out " + (dir_ / "empty").string() + " --resume");

@@ -283,7 +283,8 @@ TEST_F(DeckTest, WallMeshIsFoundNextToTheDeck) {
         "solid walls\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 10 0 0\nvertex 0 10 0\n"
         "endloop\nendfacet\nendsolid walls\n");
   write("empty.stl", "solid walls\nendsolid walls\n");
-  const auto empty = expect_error("subsection Geometry\n  set Wall mesh = empty.stl\nend\n", 2, "Geometry/Wall mesh");
+  const auto empty =
+      expect_error("subsection Geometry\n  set Wall mesh = empty.stl\nend\n", 2, "Geometry/Wall mesh");
   EXPECT_TRUE(contains(empty, "holds no triangles")) << (empty ? empty->what() : "");
   const std::string path = write("case.prm",
                                  "subsection Geometry\n"

@@ -154,11 +154,12 @@ TEST_F(SiloCli, SettledBedCarriesItsWeightAndPressesAsJanssenSays) {
   // z0 = R / (2 K mu_mob) and p_inf = gamma R / (2 mu_mob), K = p_inf / (gamma z0) and the wall
   // friction the fit implies is mu_mob = gamma R / (2 p_inf).
   const double gamma = bulk_density * 9.81;
-  std::printf("settled column: bulk density %.1f kg/m3, surface %.4f m, %zu bands; Janssen fit p_inf = %.1f Pa, "
-              "z0 = %.4f m, R^2 = %.3f (line rms %.1f Pa, Janssen rms %.1f Pa); implied K = %.3f, "
-              "mobilised wall friction = %.3f; barrel shear / pressure = %.3f\n",
-              bulk_density, surface, depth.size(), fit.p_inf, fit.z0, fit.r_squared, line_rms, fit.rms,
-              fit.p_inf / (gamma * fit.z0), gamma * 0.04 / (2.0 * fit.p_inf), sum_shear / sum_normal);
+  std::printf(
+      "settled column: bulk density %.1f kg/m3, surface %.4f m, %zu bands; Janssen fit p_inf = %.1f Pa, "
+      "z0 = %.4f m, R^2 = %.3f (line rms %.1f Pa, Janssen rms %.1f Pa); implied K = %.3f, "
+      "mobilised wall friction = %.3f; barrel shear / pressure = %.3f\n",
+      bulk_density, surface, depth.size(), fit.p_inf, fit.z0, fit.r_squared, line_rms, fit.rms,
+      fit.p_inf / (gamma * fit.z0), gamma * 0.04 / (2.0 * fit.p_inf), sum_shear / sum_normal);
 }
 
 // The quick preset (the embedded default: 1500 beans of 12 %, 40 mm orifice) over three seeds.
@@ -184,8 +185,9 @@ TEST_F(SiloCli, QuickPresetEmptiesAtARepeatableRateNearBeverloo) {
     const double rate = summary["flow_rate_kg_s"].get<double>();
     EXPECT_GT(rate, 0.5 * beverloo) << seed;
     EXPECT_LT(rate, 2.0 * beverloo) << seed;
-    std::printf("seed %d: flow rate %.4f kg/s, Beverloo %.4f kg/s (rho_b %.1f kg/m3), ratio %.3f, discharge %.3f s\n",
-                seed, rate, beverloo, rho_b, rate / beverloo, summary["discharge_time_s"].get<double>());
+    std::printf(
+        "seed %d: flow rate %.4f kg/s, Beverloo %.4f kg/s (rho_b %.1f kg/m3), ratio %.3f, discharge %.3f s\n",
+        seed, rate, beverloo, rho_b, rate / beverloo, summary["discharge_time_s"].get<double>());
     rates.push_back(rate);
   }
   double mean = 0.0, var = 0.0;

@@ -134,8 +134,8 @@ TEST(BedSurface, MeanOfTheHighestBodyPerCell) {
   const int shape = sim.add_shape(make_sphere_shape(0.01, 1200.0, m));
   // Two cells of 0.05 m: the first holds bodies at 0.10 and 0.12, the second one at 0.20; one body
   // below the cut-off height is ignored.
-  for (const Vec3& x : {Vec3(0.01, 0.01, 0.10), Vec3(0.03, 0.02, 0.12), Vec3(0.07, 0.01, 0.20),
-                        Vec3(0.01, 0.07, -0.05)})
+  for (const Vec3& x :
+       {Vec3(0.01, 0.01, 0.10), Vec3(0.03, 0.02, 0.12), Vec3(0.07, 0.01, 0.20), Vec3(0.01, 0.07, -0.05)})
     sim.add_body(shape, x);
   EXPECT_NEAR(bed_surface_height_m(sim, 0.05), 0.5 * (0.125 + 0.205), 1e-12);
   EXPECT_NEAR(bed_surface_height_m(sim, 0.05, 0.15), 0.205, 1e-12);

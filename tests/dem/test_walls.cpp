@@ -195,7 +195,7 @@ TEST(MovingWall, AMeshIsFoundWhereItHasMovedToAndOnceItIsSwitchedOn) {
   {
     auto sim = make(Vec3::Zero(), true, Vec3(0, 0, 0.5));
     sim->add_body(sim->add_shape(make_sphere_shape(2 * r, 1200.0, 0)), Vec3(0, 0, 0.06));
-    sim->run_steps(6000);  // 0.12 s: the plate reaches the sphere's bottom after 0.112 s
+    sim->run_steps(6000);                       // 0.12 s: the plate reaches the sphere's bottom after 0.112 s
     EXPECT_GT(sim->body_velocity(0).z(), 0.4);  // pushed up ahead of the plate
     EXPECT_GT(sim->body_position(0).z(), 0.06 - 1e-9);
   }

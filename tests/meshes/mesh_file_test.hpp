@@ -18,9 +18,9 @@ protected:
   void SetUp() override {
     std::random_device seed;
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    directory_ = std::filesystem::temp_directory_path() /
-                 ("silo_test_" + std::string(info->test_suite_name()) + "_" + std::string(info->name()) +
-                  "_" + std::to_string(seed()));
+    directory_ =
+        std::filesystem::temp_directory_path() / ("silo_test_" + std::string(info->test_suite_name()) + "_" +
+                                                  std::string(info->name()) + "_" + std::to_string(seed()));
     std::filesystem::create_directories(directory_);
   }
   void TearDown() override {

@@ -221,7 +221,8 @@ TEST_F(StlFiles, NamelessAsciiSolidsAreUntagged) {
   EXPECT_TRUE(s.region.empty());
   EXPECT_TRUE(s.region_names.empty());
   // A single named solid is an exporter's label, not a region: untagged.
-  const std::string named = "solid  my   wall\n" + ascii_facet("0 0 0", "1 0 0", "0 1 0") + "endsolid my wall\n";
+  const std::string named =
+      "solid  my   wall\n" + ascii_facet("0 0 0", "1 0 0", "0 1 0") + "endsolid my wall\n";
   s = silo::dem::read_stl(write_text("named.stl", named));
   EXPECT_TRUE(s.region.empty());
   EXPECT_TRUE(s.region_names.empty());
@@ -230,8 +231,9 @@ TEST_F(StlFiles, NamelessAsciiSolidsAreUntagged) {
   EXPECT_EQ(s.triangles.size(), 2u);
   EXPECT_TRUE(s.region.empty());
   // Beside another solid it is a region; several words are joined by single spaces.
-  s = silo::dem::read_stl(write_text(
-      "named_and_gate.stl", named + "solid gate\n" + ascii_facet("0 0 1", "1 0 1", "0 1 1") + "endsolid gate\n"));
+  s = silo::dem::read_stl(
+      write_text("named_and_gate.stl",
+                 named + "solid gate\n" + ascii_facet("0 0 1", "1 0 1", "0 1 1") + "endsolid gate\n"));
   EXPECT_EQ(s.region_names, (std::vector<std::string>{"my wall", "gate"}));
   EXPECT_EQ(s.region, (std::vector<int>{0, 1}));
   // An unnamed solid among named ones is the region "".

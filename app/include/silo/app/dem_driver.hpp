@@ -17,7 +17,7 @@ struct DemRunOptions {
   std::filesystem::path output_directory;
   bool force = false;
   std::string command_line;
-  std::string case_file;  ///< as given on the command line (empty: the embedded case), for messages
+  std::string case_file;           ///< as given on the command line (empty: the embedded case), for messages
   unsigned int seed_override = 0;  ///< --seed, if given (0: the deck's), for the resume hint
   /// Continue the run in output_directory from its checkpoint (dem/checkpoint.bin) instead of
   /// starting one: the deck must be the one the run started with (Run/Threads, Run/Progress

@@ -122,13 +122,13 @@ struct ProcedureParameters {              // subsection Procedure
                                           // in [0, 1)
 };
 
-struct OutputParameters {              // subsection Output
-  double snapshot_interval_s = 0.1;    // Snapshot interval (0: no particle snapshots)
-  double load_cell_interval_s = 0.01;  // Load cell interval (sampling of the discharged mass; > 0)
-  double sensor_interval_s = 0.01;     // Sensor interval (averaging of the wall sensors A-E; > 0)
-  double wall_load_window_s = 0.1;     // Wall load window (impulse windows for the wall model; > 0)
-  double profile_band_height_m = 0.02; // Profile band height (settled wall pressure profile; > 0)
-  double checkpoint_interval_s = 900;  // Checkpoint interval (wall-clock s between checkpoints; 0: none)
+struct OutputParameters {               // subsection Output
+  double snapshot_interval_s = 0.1;     // Snapshot interval (0: no particle snapshots)
+  double load_cell_interval_s = 0.01;   // Load cell interval (sampling of the discharged mass; > 0)
+  double sensor_interval_s = 0.01;      // Sensor interval (averaging of the wall sensors A-E; > 0)
+  double wall_load_window_s = 0.1;      // Wall load window (impulse windows for the wall model; > 0)
+  double profile_band_height_m = 0.02;  // Profile band height (settled wall pressure profile; > 0)
+  double checkpoint_interval_s = 900;   // Checkpoint interval (wall-clock s between checkpoints; 0: none)
 };
 
 struct ShellModelParameters {                // subsection Shell model

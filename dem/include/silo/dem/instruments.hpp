@@ -63,10 +63,10 @@ public:
 
   struct Band {
     double z_bottom_m = 0.0, z_top_m = 0.0;
-    double area_m2 = 0.0;         ///< wall area of the band's triangles
-    double normal_Pa = 0.0;       ///< mean normal traction, outwards positive (the wall pressure)
-    double shear_down_Pa = 0.0;   ///< mean friction traction along the wall's downward meridian
-    double force_z_N = 0.0;       ///< mean vertical force on the band's triangles (up positive)
+    double area_m2 = 0.0;        ///< wall area of the band's triangles
+    double normal_Pa = 0.0;      ///< mean normal traction, outwards positive (the wall pressure)
+    double shear_down_Pa = 0.0;  ///< mean friction traction along the wall's downward meridian
+    double force_z_N = 0.0;      ///< mean vertical force on the band's triangles (up positive)
   };
 
   /// Starts the averaging interval at the simulation's current impulse sums.

@@ -29,7 +29,7 @@ struct SiloDischargeSettings {
   double gate_travel_m = 0.1;  ///< the sliding gate is removed after this travel
   double removal_z_m = -0.1;   ///< bodies below this height have left the rig
   double max_discharge_time_s = 60.0;
-  double jam_time_s = 2.0;      ///< no body through the orifice for this long: jammed
+  double jam_time_s = 2.0;  ///< no body through the orifice for this long: jammed
   /// ... unless at most this share of the charge is left: a few beans lodged on the hopper wall
   /// are a residue, not an arch over the orifice (the flow ran until the silo was empty).
   double jam_residue_fraction = 0.01;

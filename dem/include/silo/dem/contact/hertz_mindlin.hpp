@@ -22,7 +22,8 @@ struct HertzMindlin {
   /// Also returns the current normal tangent stiffness S_n through `normal_stiffness` (needed by
   /// the type C rolling spring).
   static SILO_DEM_FORCE_INLINE ContactResult force(const ContactKinematics& c, const PairCoefficients& p,
-                                    ContactHistory& history, double dt, double& normal_stiffness) {
+                                                   ContactHistory& history, double dt,
+                                                   double& normal_stiffness) {
     constexpr double two_sqrt_five_sixths = 1.8257418583505538;  // 2 sqrt(5/6)
     const double sqrt_r_delta = std::sqrt(c.effective_radius_m * c.overlap_m);
     const double s_n = 2.0 * p.effective_youngs_Pa * sqrt_r_delta;

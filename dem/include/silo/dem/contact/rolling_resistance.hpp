@@ -15,8 +15,8 @@ namespace silo::dem {
 
 /// No rolling resistance: spheres roll freely.
 struct RollingNone {
-  static SILO_DEM_FORCE_INLINE Vec3 torque(const ContactKinematics&, double, double, double, ContactHistory&, double,
-                            double) {
+  static SILO_DEM_FORCE_INLINE Vec3 torque(const ContactKinematics&, double, double, double, ContactHistory&,
+                                           double, double) {
     return Vec3::Zero();
   }
 };
@@ -29,8 +29,8 @@ struct RollingNone {
 /// chattering.
 struct RollingConstantTorque {
   static SILO_DEM_FORCE_INLINE Vec3 torque(const ContactKinematics& c, double mu_r, double normal_force_N,
-                            double /*normal_stiffness*/, ContactHistory& /*history*/, double dt,
-                            double /*damping_ratio*/) {
+                                           double /*normal_stiffness*/, ContactHistory& /*history*/,
+                                           double dt, double /*damping_ratio*/) {
     if (mu_r <= 0.0 || normal_force_N <= 0.0) return Vec3::Zero();
     Vec3 omega_r = c.relative_angular_velocity;
     omega_r -= omega_r.dot(c.normal) * c.normal;
@@ -48,8 +48,8 @@ struct RollingConstantTorque {
 ///   M_d = -eta_r 2 sqrt(I_r k_r) omega_r while the spring is below its limit, 0 once mobilised.
 struct RollingEPSD {
   static SILO_DEM_FORCE_INLINE Vec3 torque(const ContactKinematics& c, double mu_r, double normal_force_N,
-                            double normal_stiffness, ContactHistory& history, double dt,
-                            double damping_ratio) {
+                                           double normal_stiffness, ContactHistory& history, double dt,
+                                           double damping_ratio) {
     if (mu_r <= 0.0) {
       history.rolling_torque.setZero();
       return Vec3::Zero();
