@@ -37,16 +37,17 @@ def deck(m, orifice_mm, row, quick=False):
         "  # a lower bound here, not a result."
         if reduced else
         f"# Measured E = {row['youngs_MPa']} MPa is already below 5e7 Pa: used as measured (0 = no reduction).")
-    # The time step: about a fifth of the Rayleigh time, as the decks of reduced or stiff beans have it
-    # at 2e-5 s (12 %: 19.7 %, 20 %: 19.1 %, 60 %: 17.0 %). The soft 40 % beans, used as measured, have a Rayleigh time
-    # twice as long, and their 49,000 spheres make them the costliest decks: they step at 4e-5 s.
+    # The time step: about a fifth of the Rayleigh time, as the decks of reduced beans have it at 2e-5 s
+    # (12 %: 19.7 %, 20 %: 19.1 %, 60 %: 17.0 %, as silo prints it). The soft 40 % beans, used as
+    # measured, have a Rayleigh time twice as long, and their 44,000 spheres (soy40_d60) make them the
+    # costliest decks: they step at 4e-5 s.
     soft = not reduced and youngs < 2e7
     time_step = "4e-5" if soft else "2e-5"
     step_note = (
         "  # 4e-5 s = 16.9 % of the Rayleigh time of these soft beans (2e-5 s would be 8.5 %), the share the\n"
         "  # other moistures' decks step at. bench/run-timestep-check (results/bench/timestep_check_soy40_d60.txt,\n"
         "  # 2000 beans, 3 seeds each): the flow rate 1.8 % lower at 4e-5 than at 2e-5 (1.5 seed standard\n"
-        "  # deviations), the discharge time and the wall pressures within the seeds' scatter.\n"
+        "  # deviations), sensor B at rest 1.5 higher; the discharge time and sensor A within the scatter.\n"
         if soft else "")
     fill = ("  # Quick preset: 1500 beans (about 0.46 kg) instead of the study's 7 kg, so a run takes about a\n"
             "  # minute on a 2-core machine; Fill mass is then not used.\n"
