@@ -13,6 +13,7 @@ packages=(
   libcli11-dev        # the silo command line
   nlohmann-json3-dev  # manifest.json and summaries
   clang-format        # the format check of scripts/test.sh
+  python3             # the bench scripts that tabulate runs, and their test
 )
 
 missing=()

@@ -84,22 +84,32 @@ void SiloDischarge::remove_departed() {
   removed_mass_kg_ += mass;
 }
 
+double phase_eta_s(double elapsed_s, double fraction_start, double fraction_now) {
+  const double progress = fraction_now - fraction_start;
+  if (!(progress > 0.0)) return -1.0;
+  return elapsed_s * (1.0 - fraction_now) / progress;
+}
+
 void SiloDischarge::maybe_progress(const Observers& obs, DischargePhase phase, double fraction_done) {
   if (!obs.progress) return;
   const double now = wall_clock_s();
   if (phase != progress_phase_) {
     progress_phase_ = phase;
     phase_wall_start_ = now;
+    phase_fraction_start_ = fraction_done;
   }
   if (now - last_progress_ < settings_.progress_interval_s) return;
   const double rate =
       static_cast<double>(sim_.steps_done() - steps_at_last_progress_) / (now - last_progress_);
   char eta[64] = "ETA unknown (runs until settled)";
   if (fraction_done > 0.0 && fraction_done < 1.0) {
-    // Phase-local estimate: the rest of this phase at the pace it went so far.
-    const double phase_elapsed = now - phase_wall_start_;
-    std::snprintf(eta, sizeof eta, "phase %.0f %% done, ETA %.0f s", 100.0 * fraction_done,
-                  phase_elapsed * (1.0 - fraction_done) / fraction_done);
+    // Phase-local estimate: the rest of this phase at the pace it went so far in this process. A
+    // resumed run enters its phase part done, so the pace counts from the fraction it resumed at.
+    const double eta_s = phase_eta_s(now - phase_wall_start_, phase_fraction_start_, fraction_done);
+    if (eta_s >= 0.0)
+      std::snprintf(eta, sizeof eta, "phase %.0f %% done, ETA %.0f s", 100.0 * fraction_done, eta_s);
+    else
+      std::snprintf(eta, sizeof eta, "phase %.0f %% done, ETA unknown", 100.0 * fraction_done);
   }
   char line[256];
   std::snprintf(line, sizeof line, "[%s] t = %.3f s simulated, %zu bodies, %.0f steps/s, %.0f s elapsed, %s",

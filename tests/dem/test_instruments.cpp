@@ -1,11 +1,14 @@
 // The rig's instruments: a wall pressure gauge reads the weight of what rests on its patch, split
-// into normal and tangential traction; the marker layer's velocities and MFI from known motions.
+// into normal and tangential traction; the marker layer's velocities and MFI from known motions;
+// the load cell's flow rate from a known discharge curve.
 #include "dem_test_support.hpp"
 
 #include "silo/dem/instruments.hpp"
+#include "silo/dem/silo_discharge.hpp"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -189,4 +192,30 @@ TEST(MarkerLayer, VelocitiesAndMassFlowIndexOfAKnownMotion) {
 }
 
 }  // namespace
+
+// A discharge that starts slowly (quadratic), runs steadily at 0.4 kg/s through the middle and
+// trails off: the 20-80 % window sees only the steady part, so the fit returns its slope to
+// round-off, and a window that reaches into the start reads lower.
+TEST(LoadCell, FlowRateIsTheSlopeOfTheSteadyWindow) {
+  const double q = 0.4, total = 7.0, t_ramp = 1.0;  // ramp: m = q t^2 / (2 t_ramp), then steady
+  const double m_ramp = 0.5 * q * t_ramp;
+  std::vector<LoadCellSample> samples;
+  for (int i = 0; i <= 4000; ++i) {
+    const double t = 0.01 * i;
+    double m = t < t_ramp ? 0.5 * q * t * t / t_ramp : m_ramp + q * (t - t_ramp);
+    if (m > 0.9 * total) m = 0.9 * total + 0.1 * (m - 0.9 * total);  // slows near empty
+    samples.push_back({t, std::min(m, total)});
+  }
+  EXPECT_NEAR(steady_flow_rate(samples, total), q, 1e-9);
+  EXPECT_LT(steady_flow_rate(samples, total, 0.0, 0.8), q - 1e-3);
+  EXPECT_EQ(steady_flow_rate({{0.0, 1.0}}, total), 0.0);  // one sample in the window: no slope
+}
+
+TEST(Progress, PhaseEtaCountsThePaceFromWhereThisProcessEnteredThePhase) {
+  EXPECT_DOUBLE_EQ(phase_eta_s(10.0, 0.0, 0.25), 30.0);
+  // Resumed at 50 %: 10 s took it to 60 %, so the remaining 40 % take 40 s (not 10 * 0.4 / 0.6).
+  EXPECT_DOUBLE_EQ(phase_eta_s(10.0, 0.5, 0.6), 40.0);
+  EXPECT_LT(phase_eta_s(10.0, 0.5, 0.5), 0.0);  // no progress yet: no estimate
+}
+
 }  // namespace silo::dem

@@ -69,6 +69,11 @@ struct SiloDischargeResult {
 double steady_flow_rate(const std::vector<LoadCellSample>& samples, double total_kg, double lo = 0.2,
                         double hi = 0.8);
 
+/// Wall-clock seconds left in a phase that went from `fraction_start` to `fraction_now` done in
+/// `elapsed_s`, at that pace; negative when it made no progress (no estimate). `fraction_start` is
+/// not zero for a run resumed in the middle of the phase.
+double phase_eta_s(double elapsed_s, double fraction_start, double fraction_now);
+
 class SiloDischarge {
 public:
   struct Observers {
@@ -136,6 +141,7 @@ private:
   double last_change_time_s_ = 0.0, last_mass_kg_ = 0.0;
   SiloDischargeResult result_;
   double wall_start_ = 0.0, last_progress_ = 0.0, phase_wall_start_ = 0.0;
+  double phase_fraction_start_ = 0.0;  // fraction_done when this process entered the phase
   DischargePhase progress_phase_ = DischargePhase::done;
   std::uint64_t steps_at_last_progress_ = 0;
 };

@@ -1,0 +1,77 @@
+"""Readers of a `silo dem` output folder, shared by the bench scripts that tabulate runs.
+
+A run folder holds dem/summary.json (the run's figures), dem/wall_sensors.csv (the sensors A-E,
+one sample per averaging interval) and dem/rest_wall_profile.csv (the wall in bands at rest). The
+windows here are the ones every table of results/ uses, so that two tables of one run agree:
+
+    rest       the last 0.1 s before the gate opened;
+    discharge  the middle half of the discharge: open + 25 % .. open + 75 % of the discharge time.
+
+A wall-sensor sample at time t is the mean over (t - interval, t], so a window (lo, hi] takes the
+samples whose time lies in it. The sample times carry the round-off of summed time steps (1.3 s is
+written 1.2999999999993532), so both ends are moved up by TIME_TOLERANCE_S: far below the 10 ms
+interval, far above the round-off.
+"""
+import csv
+import json
+import os
+
+TIME_TOLERANCE_S = 1e-6
+SENSORS = "ABCDE"
+
+
+def read_csv(path):
+    """The rows of one of the run's CSV files as dicts of strings (comment lines '#' skipped)."""
+    with open(path) as f:
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
+
+
+def summary(run_dir):
+    with open(os.path.join(run_dir, "dem", "summary.json")) as f:
+        return json.load(f)
+
+
+def wall_sensor_samples(run_dir):
+    """dem/wall_sensors.csv as a list of dicts of floats (time_s, A_Pa, ..., E_shear_Pa)."""
+    return [{k: float(v) for k, v in r.items()} for r in read_csv(os.path.join(run_dir, "dem", "wall_sensors.csv"))]
+
+
+def rest_window(s, duration_s=0.1):
+    """(lo, hi) of the `duration_s` before the gate opened, from a run's summary."""
+    return s["open_time_s"] - duration_s, s["open_time_s"]
+
+
+def discharge_middle_window(s):
+    """(lo, hi) of the middle half of the discharge, from a run's summary."""
+    t_open, t_dis = s["open_time_s"], s["discharge_time_s"]
+    return t_open + 0.25 * t_dis, t_open + 0.75 * t_dis
+
+
+def in_window(samples, window):
+    lo, hi = window
+    return [r for r in samples if lo + TIME_TOLERANCE_S < r["time_s"] <= hi + TIME_TOLERANCE_S]
+
+
+def window_mean(samples, column, window):
+    """Mean of `column` over the samples in `window`; NaN when none falls in it."""
+    v = [r[column] for r in in_window(samples, window)]
+    return sum(v) / len(v) if v else float("nan")
+
+
+def outcome(s, legacy_residue_fraction=0.01):
+    """How the run ended, as its summary says it (the binary applies Procedure/Jam residue fraction):
+    residue (flow stopped with a few beans left), jammed, emptied or time-limit. A summary written
+    before the binary had that rule (no stopped_with_residue) is judged by it here, with the rule's
+    default fraction of the charge."""
+    if "stopped_with_residue" in s:
+        residue = s["stopped_with_residue"]
+    else:
+        share = s["remaining_mass_kg"] / s["charged_mass_kg"] if s["charged_mass_kg"] > 0 else 0.0
+        residue = s["jammed"] and share <= legacy_residue_fraction
+    if residue:
+        return "residue"
+    if s["jammed"]:
+        return "jammed"
+    if s.get("emptied", s["remaining_count"] == 0):
+        return "emptied"
+    return "time-limit"

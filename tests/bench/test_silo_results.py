@@ -1,0 +1,96 @@
+"""The readers and windows the bench tables share (bench/silo_results.py), and the agreement of the
+tables in results/paper/README.md with the scripts said to print them."""
+import os
+import subprocess
+import sys
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+sys.path.insert(0, os.path.join(ROOT, "bench"))
+import silo_results  # noqa: E402
+
+
+def samples_every_10_ms(t_end):
+    """Sample times as a run writes them: a sum of time steps, so off the 10 ms grid by round-off."""
+    out, t, k = [], 0.0, 0
+    while t < t_end:
+        for _ in range(500):  # 500 steps of 2e-5 s per sample
+            t += 2e-5
+        k += 1
+        out.append({"time_s": t, "A_Pa": float(k)})
+    return out
+
+
+class Windows(unittest.TestCase):
+    def test_rest_window_takes_the_ten_samples_of_the_last_tenth_of_a_second(self):
+        samples = samples_every_10_ms(3.0)
+        self.assertNotEqual(samples[99]["time_s"], 1.0)  # the round-off the tolerance is for
+        # Opening at 1.0 s, on a sample: the samples ending at 0.91 ... 1.00 s cover (0.9, 1.0].
+        s = {"open_time_s": 1.0, "discharge_time_s": 1.0}
+        rest = silo_results.in_window(samples, silo_results.rest_window(s))
+        self.assertEqual([r["A_Pa"] for r in rest], [float(k) for k in range(91, 101)])
+        self.assertAlmostEqual(silo_results.window_mean(samples, "A_Pa", silo_results.rest_window(s)), 95.5)
+
+    def test_middle_half_of_the_discharge(self):
+        samples = samples_every_10_ms(3.0)
+        s = {"open_time_s": 1.0, "discharge_time_s": 1.0}
+        lo, hi = silo_results.discharge_middle_window(s)
+        self.assertAlmostEqual(lo, 1.25)
+        self.assertAlmostEqual(hi, 1.75)
+        mid = silo_results.in_window(samples, (lo, hi))
+        self.assertEqual((mid[0]["A_Pa"], mid[-1]["A_Pa"], len(mid)), (126.0, 175.0, 50))
+
+    def test_empty_window_reads_nan(self):
+        v = silo_results.window_mean(samples_every_10_ms(0.5), "A_Pa", (2.0, 3.0))
+        self.assertNotEqual(v, v)
+
+
+class Outcome(unittest.TestCase):
+    base = {"jammed": False, "emptied": True, "remaining_count": 0, "remaining_mass_kg": 0.0, "charged_mass_kg": 7.0}
+
+    def test_as_the_summary_says_it(self):
+        self.assertEqual(silo_results.outcome(dict(self.base, stopped_with_residue=False)), "emptied")
+        self.assertEqual(silo_results.outcome(dict(self.base, stopped_with_residue=True, jammed=True)), "residue")
+        jam = dict(self.base, stopped_with_residue=False, jammed=True, emptied=False, remaining_mass_kg=6.7)
+        self.assertEqual(silo_results.outcome(jam), "jammed")
+        stop = dict(self.base, stopped_with_residue=False, emptied=False, remaining_count=10)
+        self.assertEqual(silo_results.outcome(stop), "time-limit")
+
+    def test_summaries_from_before_the_residue_rule(self):
+        one_bean = dict(self.base, jammed=True, emptied=False, remaining_count=1, remaining_mass_kg=0.0003)
+        self.assertEqual(silo_results.outcome(one_bean), "residue")
+        arch = dict(one_bean, remaining_count=7359, remaining_mass_kg=6.69)
+        self.assertEqual(silo_results.outcome(arch), "jammed")
+
+
+def table_rows(text, first_column_pattern):
+    return [line for line in text.splitlines() if line.startswith("| ") and first_column_pattern(line)]
+
+
+class PaperTables(unittest.TestCase):
+    """results/paper/README.md says its deck and sensor tables are these scripts' output."""
+
+    def run_script(self, name):
+        return subprocess.run([os.path.join(ROOT, "bench", name)], check=True, capture_output=True, text=True).stdout
+
+    def readme(self):
+        with open(os.path.join(ROOT, "results", "paper", "README.md")) as f:
+            return f.read()
+
+    def test_deck_table(self):
+        printed = self.run_script("paper-deck-table")
+        is_deck_row = lambda line: " kg) |" in line
+        self.assertTrue(table_rows(printed, is_deck_row))
+        self.assertEqual(table_rows(printed, is_deck_row), table_rows(self.readme(), is_deck_row))
+        self.assertIn(printed.splitlines()[0], self.readme())  # "N of the twelve conditions have run."
+
+    def test_sensor_table(self):
+        printed = self.run_script("paper-sensor-table").splitlines()[2:]
+        self.assertTrue(printed)
+        readme = self.readme()
+        start = readme.index("| deck | window | A | B | C | D | E |")
+        self.assertEqual(printed, readme[start:].splitlines()[2:2 + len(printed)])
+
+
+if __name__ == "__main__":
+    unittest.main()
