@@ -224,8 +224,8 @@ TEST(SettledColumn, WallAndFloorCarryTheWeightAndThePressureSaturatesAsJanssen) 
   EXPECT_GT(filled.mu_mobilised, 0.05);
   // Janssen's K as fitted, within the 0.3-0.8 of grains in silos. Measured here K = 0.685 (seeds
   // 5-9 of this fill: 0.685-0.72) and sum p_h / sum p_v 0.81 (0.79-0.86); the 7 kg beds of the
-  // paper decks in the 150 mm barrel fit 0.64-0.70, with a ratio of 0.61-0.73
-  // (bench/paper-janssen-k). Both lie above EN 1991-4's 1.1 (1 - sin phi_i) = 0.57 for soybeans
+  // paper decks in the 150 mm barrel fit 0.57-0.70, with a ratio of 0.57-0.73
+  // (bench/paper-janssen-k). Both lie at or above EN 1991-4's 1.1 (1 - sin phi_i) = 0.57 for soybeans
   // (phi_i 27-32 deg, Kibar, Int. Agrophys. 22, 2008): spheres roll where beans interlock, and
   // rolling friction 0.05 stands in for only part of the shape. The ratio stays below 0.9, short of
   // the isotropic state that raining the beans in from 0.2-0.3 m locks in (0.93-1.0 in this tube).
