@@ -5,10 +5,21 @@ the quick preset soy12_d40_quick.prm, from cases/data/soybean_properties.csv (th
 Run from anywhere: python3 cases/paper/make_decks.py  (rewrites the decks next to this file).
 Every choice the study did not measure is written into the deck with its source or reasoning."""
 import csv
+import math
 from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 DATA = HERE.parent / "data" / "soybean_properties.csv"
+DENSITY_KG_M3 = 1200  # not measured by the study: see the Bean/Density note of every deck
+STEP_QUANTUM_S = 1e-5
+MAX_RAYLEIGH_SHARE = 0.2
+
+
+def rayleigh_time_s(radius_m, density_kg_m3, youngs_Pa, poisson):
+    """dt_R = pi r sqrt(rho / G) / (0.1631 nu + 0.8766), G = E / (2 (1 + nu)), as dem/src/time_step.cpp;
+    r the radius of the bean's spheres (those of a clump for 40 % and 60 %)."""
+    shear = youngs_Pa / (2.0 * (1.0 + poisson))
+    return math.pi * radius_m * math.sqrt(density_kg_m3 / shear) / (0.1631 * poisson + 0.8766)
 
 
 def properties():
@@ -37,18 +48,21 @@ def deck(m, orifice_mm, row, quick=False):
         "  # a lower bound here, not a result."
         if reduced else
         f"# Measured E = {row['youngs_MPa']} MPa is already below 5e7 Pa: used as measured (0 = no reduction).")
-    # The time step: about a fifth of the Rayleigh time, as the decks of reduced beans have it at 2e-5 s
-    # (12 %: 19.7 %, 20 %: 19.1 %, 60 %: 17.0 %, as silo prints it). The soft 40 % beans, used as
-    # measured, have a Rayleigh time twice as long, and their 44,000 spheres (soy40_d60) make them the
-    # costliest decks: they step at 4e-5 s.
-    soft = not reduced and youngs < 2e7
-    time_step = "4e-5" if soft else "2e-5"
+    # The time step: the longest multiple of 1e-5 s within a fifth of the bean's Rayleigh time. The
+    # reduced beans (12 %, 20 %, 60 %) step at 2e-5 s, 17-20 % of theirs; the soft 40 % beans, used
+    # as measured, have a Rayleigh time twice as long, and their 44,000 spheres (soy40_d60) make them
+    # the costliest decks: they step at 4e-5 s.
+    bean_radius = 0.5 * (math.sqrt(mm("width_mm") * mm("thickness_mm")) if clump else mm("d_mean_mm"))
+    t_rayleigh = rayleigh_time_s(bean_radius, DENSITY_KG_M3, reduced or youngs, float(row["poisson"]))
+    steps = math.floor(MAX_RAYLEIGH_SHARE * t_rayleigh / STEP_QUANTUM_S + 1e-9)
+    time_step = f"{steps}e-5"
+    share = lambda dt: f"{100 * dt / t_rayleigh:.1f} %"  # noqa: E731
     step_note = (
-        "  # 4e-5 s = 16.9 % of the Rayleigh time of these soft beans (2e-5 s would be 8.5 %), the share the\n"
+        f"  # {time_step} s = {share(steps * STEP_QUANTUM_S)} of the Rayleigh time of these soft beans (2e-5 s would be {share(2e-5)}), the share the\n"
         "  # other moistures' decks step at. bench/run-timestep-check (results/bench/timestep_check_soy40_d60.txt,\n"
         "  # 2000 beans, 3 seeds each): the flow rate 1.8 % lower at 4e-5 than at 2e-5 (1.5 seed standard\n"
         "  # deviations), sensor B at rest 1.5 higher; the discharge time and sensor A within the scatter.\n"
-        if soft else "")
+        if steps > 2 else "")
     fill = ("  # Quick preset: 1500 beans (about 0.46 kg) instead of the study's 7 kg, so a run takes about a\n"
             "  # minute on a 2-core machine; Fill mass is then not used.\n"
             "  set Fill count             = 1500\n"
@@ -100,7 +114,7 @@ subsection Bean
   set Poisson's ratio  = {row['poisson']}
   # Density: NOT measured by the study. 1200 kg/m3 (a typical soybean kernel) at every moisture: an
   # assumption; it sets the bean mass, so the discharged mass scales with it.
-  set Density          = 1200
+  set Density          = {DENSITY_KG_M3}
 end
 
 subsection Wall material
