@@ -180,12 +180,17 @@ end
 """
 
 
-def main():
+def decks():
+    """deck file name -> its text: the twelve conditions and the quick preset."""
     props = properties()
-    for m in (12, 20, 40, 60):
-        for o in (40, 50, 60):
-            (HERE / f"soy{m}_d{o}.prm").write_text(deck(m, o, props[m]))
-    (HERE / "soy12_d40_quick.prm").write_text(deck(12, 40, props[12], quick=True))
+    out = {f"soy{m}_d{o}.prm": deck(m, o, props[m]) for m in (12, 20, 40, 60) for o in (40, 50, 60)}
+    out["soy12_d40_quick.prm"] = deck(12, 40, props[12], quick=True)
+    return out
+
+
+def main():
+    for name, text in decks().items():
+        (HERE / name).write_text(text)
     print(f"wrote 13 decks in {HERE}")
 
 

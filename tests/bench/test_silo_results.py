@@ -1,5 +1,6 @@
-"""The readers and windows the bench tables share (bench/silo_results.py), and the agreement of the
-tables in results/paper/README.md with the scripts said to print them."""
+"""The readers and windows the bench tables share (bench/silo_results.py), the agreement of the
+tables in results/paper/README.md with the scripts said to print them, and of the paper decks with
+the generator they say wrote them (cases/paper/make_decks.py)."""
 import os
 import subprocess
 import sys
@@ -90,6 +91,29 @@ class PaperTables(unittest.TestCase):
         readme = self.readme()
         start = readme.index("| deck | window | A | B | C | D | E |")
         self.assertEqual(printed, readme[start:].splitlines()[2:2 + len(printed)])
+
+
+class PaperDecks(unittest.TestCase):
+    def test_the_committed_decks_are_what_make_decks_writes(self):
+        sys.path.insert(0, os.path.join(ROOT, "cases", "paper"))
+        import make_decks
+
+        written = make_decks.decks()
+        self.assertEqual(len(written), 13)
+        for name, text in written.items():
+            with open(os.path.join(ROOT, "cases", "paper", name)) as f:
+                self.assertEqual(f.read(), text, f"cases/paper/{name} differs from make_decks.py's output")
+
+    def test_time_step_within_a_fifth_of_the_rayleigh_time(self):
+        sys.path.insert(0, os.path.join(ROOT, "cases", "paper"))
+        import make_decks
+
+        # the 12 % bean at the reduced 5e7 Pa: 1.02e-4 s, as silo prints it for the 12 % decks
+        self.assertAlmostEqual(make_decks.rayleigh_time_s(0.00394, 1200, 5e7, 0.138), 1.0175e-4, delta=2e-8)
+        steps = {name: next(line.split("=")[1].strip() for line in text.splitlines() if "set Time step" in line)
+                 for name, text in make_decks.decks().items()}
+        self.assertEqual({v for k, v in steps.items() if k.startswith("soy40")}, {"4e-5"})
+        self.assertEqual({v for k, v in steps.items() if not k.startswith("soy40")}, {"2e-5"})
 
 
 if __name__ == "__main__":
