@@ -8,9 +8,10 @@ windows here are the ones every table of results/ uses, so that two tables of on
     discharge  the middle half of the discharge: open + 25 % .. open + 75 % of the discharge time.
 
 A wall-sensor sample at time t is the mean over (t - interval, t], so a window (lo, hi] takes the
-samples whose time lies in it. The sample times carry the round-off of summed time steps (1.3 s is
-written 1.2999999999993532), so both ends are moved up by TIME_TOLERANCE_S: far below the 10 ms
-interval, far above the round-off.
+samples whose time lies in it. The sample times carry the round-off of summed time steps, either
+way (1.3 s is written 1.2999999999993532, 0.9 s may be 0.9000000000006185), so both ends are moved
+up by TIME_TOLERANCE_S, far below the 10 ms interval and far above the round-off: a sample written
+just above a window's lower end on the grid is the one before the window, and is left out.
 """
 import csv
 import json
@@ -60,9 +61,10 @@ def window_mean(samples, column, window):
 
 def outcome(s, legacy_residue_fraction=0.01):
     """How the run ended, as its summary says it (the binary applies Procedure/Jam residue fraction):
-    residue (flow stopped with a few beans left), jammed, emptied or time-limit. A summary written
-    before the binary had that rule (no stopped_with_residue) is judged by it here, with the rule's
-    default fraction of the charge."""
+    residue (flow stopped with a few beans left), jammed, emptied or time-limit. Where the summary
+    has stopped_with_residue, it alone decides between residue and jammed (the run knew its deck's
+    fraction); a summary written before the binary had the rule is judged by it here, with the
+    rule's default fraction of the charge."""
     if "stopped_with_residue" in s:
         residue = s["stopped_with_residue"]
     else:

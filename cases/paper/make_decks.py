@@ -55,6 +55,9 @@ def deck(m, orifice_mm, row, quick=False):
     bean_radius = 0.5 * (math.sqrt(mm("width_mm") * mm("thickness_mm")) if clump else mm("d_mean_mm"))
     t_rayleigh = rayleigh_time_s(bean_radius, DENSITY_KG_M3, reduced or youngs, float(row["poisson"]))
     steps = math.floor(MAX_RAYLEIGH_SHARE * t_rayleigh / STEP_QUANTUM_S + 1e-9)
+    if steps < 1:
+        raise ValueError(f"{m} % beans: a fifth of the Rayleigh time, {MAX_RAYLEIGH_SHARE * t_rayleigh:.3g} s, "
+                         f"is below the {STEP_QUANTUM_S:g} s quantum of the decks' time steps")
     time_step = f"{steps}e-5"
     share = lambda dt: f"{100 * dt / t_rayleigh:.1f} %"  # noqa: E731
     step_note = (
@@ -62,7 +65,7 @@ def deck(m, orifice_mm, row, quick=False):
         "  # other moistures' decks step at. bench/run-timestep-check (results/bench/timestep_check_soy40_d60.txt,\n"
         "  # 2000 beans, 3 seeds each): the flow rate 1.8 % lower at 4e-5 than at 2e-5 (1.5 seed standard\n"
         "  # deviations), sensor B at rest 1.5 higher; the discharge time and sensor A within the scatter.\n"
-        if steps > 2 else "")
+        if time_step == "4e-5" else "")  # what run-timestep-check measured, for the step it measured
     fill = ("  # Quick preset: 1500 beans (about 0.46 kg) instead of the study's 7 kg, so a run takes about a\n"
             "  # minute on a 2-core machine; Fill mass is then not used.\n"
             "  set Fill count             = 1500\n"

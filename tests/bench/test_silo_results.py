@@ -90,7 +90,12 @@ class PaperTables(unittest.TestCase):
         self.assertTrue(printed)
         readme = self.readme()
         start = readme.index("| deck | window | A | B | C | D | E |")
-        self.assertEqual(printed, readme[start:].splitlines()[2:2 + len(printed)])
+        table = []
+        for line in readme[start:].splitlines()[2:]:  # the whole table, to its first other line
+            if not line.startswith("|"):
+                break
+            table.append(line)
+        self.assertEqual(printed, table)
 
 
 class PaperDecks(unittest.TestCase):
