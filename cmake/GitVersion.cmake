@@ -8,7 +8,11 @@ if(GIT_FOUND)
                   OUTPUT_VARIABLE head OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET RESULT_VARIABLE rc)
   if(rc EQUAL 0 AND head)
     set(commit ${head})
-    execute_process(COMMAND ${GIT_EXECUTABLE} status --porcelain --untracked-files=no WORKING_DIRECTORY ${SOURCE_DIR}
+    # results/ holds run outputs that the bench scripts write into the tree (bench/run-paper-decks
+    # builds while a finished deck's results wait to be committed); nothing there is compiled, so
+    # changes there do not make the binary "-dirty".
+    execute_process(COMMAND ${GIT_EXECUTABLE} status --porcelain --untracked-files=no -- . ":(exclude)results"
+                    WORKING_DIRECTORY ${SOURCE_DIR}
                     OUTPUT_VARIABLE changes OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
     if(changes)
       set(commit "${commit}-dirty")
