@@ -3,6 +3,7 @@
 namespace silo::app {
 /// Display name of the embedded default deck (used in error messages and the manifest).
 const char* embedded_default_case_name();
-/// The text of cases/reference/soy12_d40_reduced.prm, compiled into the binary.
+/// The text of the deck that app/CMakeLists.txt names as SILO_DEFAULT_CASE
+/// (cases/paper/soy12_d40_quick.prm), compiled into the binary.
 const char* embedded_default_case_text();
 }  // namespace silo::app
