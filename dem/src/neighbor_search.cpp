@@ -148,23 +148,23 @@ void Simulation::bin_spheres() {
 void Simulation::build_pair_list() {
   const std::size_t n = num_spheres();
   const int threads = omp_get_max_threads();
-  thread_pairs_a_.resize(threads);
   thread_pairs_b_.resize(threads);
-  thread_pairs_history_.resize(threads);
-  for (int t = 0; t < threads; ++t) {
-    thread_pairs_a_[t].clear();
-    thread_pairs_b_[t].clear();
-    thread_pairs_history_[t].clear();
-  }
+  thread_pairs_source_.resize(threads);
   pair_start_.assign(n + 1, 0);
+  constexpr std::uint32_t no_history = ~std::uint32_t{0};
 
 #pragma omp parallel num_threads(threads) if (static_cast <std::int64_t>(n) > parallel_threshold)
   {
+    // Each thread lists the pairs of its own range of first spheres a, in order; the counts go
+    // straight into pair_start_[a + 1] (each a has one owner). The history of a pair is carried
+    // over from the previous list by global id: here only its slot there is noted.
     const int t = omp_get_thread_num();
-    const auto [begin, end] = chunk(n, omp_get_num_threads(), t);
-    auto& list_a = thread_pairs_a_[t];
+    const int team = omp_get_num_threads();
+    const auto [begin, end] = chunk(n, team, t);
     auto& list_b = thread_pairs_b_[t];
-    auto& list_h = thread_pairs_history_[t];
+    auto& list_source = thread_pairs_source_[t];
+    list_b.clear();
+    list_source.clear();
     for (std::size_t a = begin; a < end; ++a) {
       int ci, cj, ck;
       cell_coordinates(sphere_position_[a], ci, cj, ck);
@@ -172,92 +172,115 @@ void Simulation::build_pair_list() {
       const double ra = sphere_radius_[a];
       const std::uint32_t body_a = sphere_body_[a];
       const GlobalId ga = sphere_id_[a];
+      const std::size_t listed_before = list_b.size();
       for (int dk = -1; dk <= 1; ++dk) {
         const int k = ck + dk;
         if (k < 0 || k >= cells_[2]) continue;
         for (int dj = -1; dj <= 1; ++dj) {
           const int j = cj + dj;
           if (j < 0 || j >= cells_[1]) continue;
-          for (int di = -1; di <= 1; ++di) {
-            const int i = ci + di;
-            if (i < 0 || i >= cells_[0]) continue;
-            const std::size_t c = (static_cast<std::size_t>(k) * cells_[1] + j) * cells_[0] + i;
-            for (std::uint32_t q = cell_start_[c]; q < cell_start_[c + 1]; ++q) {
-              const std::uint32_t b = cell_spheres_[q];
-              if (b <= a || sphere_body_[b] == body_a) continue;
-              const double reach = ra + sphere_radius_[b] + skin_;
-              if ((sphere_position_[b] - xa).squaredNorm() >= reach * reach) continue;
-              list_a.push_back(static_cast<std::uint32_t>(a));
-              list_b.push_back(b);
-              // Carry the contact history over from the previous list, by global id.
-              ContactHistory h;
-              const GlobalId gb = sphere_id_[b];
-              const GlobalId key = std::min(ga, gb), partner = std::max(ga, gb);
-              if (key + 1 < saved_start_.size()) {
-                for (std::uint32_t o = saved_start_[key]; o < saved_start_[key + 1]; ++o) {
-                  if (saved_partner_[o] == partner) {
-                    h = saved_history_[o];
-                    break;
-                  }
+          // The three cells of a row along x are neighbours in the cell numbering, so their
+          // spheres lie side by side in cell_spheres_: one run, in the same order as cell by cell.
+          const std::size_t row = (static_cast<std::size_t>(k) * cells_[1] + j) * cells_[0];
+          const std::size_t c_first = row + static_cast<std::size_t>(std::max(ci - 1, 0));
+          const std::size_t c_last = row + static_cast<std::size_t>(std::min(ci + 1, cells_[0] - 1));
+          for (std::uint32_t q = cell_start_[c_first]; q < cell_start_[c_last + 1]; ++q) {
+            const std::uint32_t b = cell_spheres_[q];
+            if (b <= a || sphere_body_[b] == body_a) continue;
+            const double reach = ra + sphere_radius_[b] + skin_;
+            if ((sphere_position_[b] - xa).squaredNorm() >= reach * reach) continue;
+            std::uint32_t source = no_history;
+            const GlobalId gb = sphere_id_[b];
+            const GlobalId key = std::min(ga, gb), partner = std::max(ga, gb);
+            if (key + 1 < saved_start_.size()) {
+              for (std::uint32_t o = saved_start_[key]; o < saved_start_[key + 1]; ++o) {
+                if (saved_partner_[o] == partner) {
+                  source = o;
+                  break;
                 }
               }
-              list_h.push_back(h);
             }
+            list_b.push_back(b);
+            list_source.push_back(source);
           }
         }
       }
+      pair_start_[a + 1] = static_cast<std::uint32_t>(list_b.size() - listed_before);
+    }
+#pragma omp barrier
+#pragma omp single
+    {
+      std::partial_sum(pair_start_.begin(), pair_start_.end(), pair_start_.begin());
+      const std::size_t total = pair_start_[n];
+      pair_a_.resize(total);
+      pair_b_.resize(total);
+      pair_history_.resize(total);
+      pair_load_.resize(total);
+    }  // implicit barrier: the offsets are known to every thread
+    // Each thread writes its own pairs at their place in the merged list.
+    const std::size_t offset = pair_start_[begin];
+    for (std::size_t a = begin; a < end; ++a) {
+      for (std::uint32_t p = pair_start_[a]; p < pair_start_[a + 1]; ++p)
+        pair_a_[p] = static_cast<std::uint32_t>(a);
+    }
+    for (std::size_t i = 0; i < list_b.size(); ++i) {
+      pair_b_[offset + i] = list_b[i];
+      pair_history_[offset + i] =
+          list_source[i] == no_history ? ContactHistory{} : saved_history_[list_source[i]];
     }
   }
+  const std::size_t total = pair_a_.size();
 
-  std::size_t total = 0;
-  for (int t = 0; t < threads; ++t) total += thread_pairs_a_[t].size();
-  pair_a_.resize(total);
-  pair_b_.resize(total);
-  pair_history_.resize(total);
-  std::size_t offset = 0;
-  for (int t = 0; t < threads; ++t) {
-    std::copy(thread_pairs_a_[t].begin(), thread_pairs_a_[t].end(), pair_a_.begin() + offset);
-    std::copy(thread_pairs_b_[t].begin(), thread_pairs_b_[t].end(), pair_b_.begin() + offset);
-    std::copy(thread_pairs_history_[t].begin(), thread_pairs_history_[t].end(),
-              pair_history_.begin() + offset);
-    offset += thread_pairs_a_[t].size();
-  }
-  for (std::size_t p = 0; p < total; ++p) ++pair_start_[pair_a_[p] + 1];
-  std::partial_sum(pair_start_.begin(), pair_start_.end(), pair_start_.begin());
-
+  // Reverse index (the pairs in which a sphere is b, in pair order): a counting sort by b.
   reverse_start_.assign(n + 1, 0);
   for (std::size_t p = 0; p < total; ++p) ++reverse_start_[pair_b_[p] + 1];
   std::partial_sum(reverse_start_.begin(), reverse_start_.end(), reverse_start_.begin());
   reverse_pair_.resize(total);
-  std::vector<std::uint32_t> fill(reverse_start_.begin(), reverse_start_.end() - 1);
-  for (std::size_t p = 0; p < total; ++p) reverse_pair_[fill[pair_b_[p]]++] = static_cast<std::uint32_t>(p);
+  reverse_fill_.assign(reverse_start_.begin(), reverse_start_.end() - 1);
+  for (std::size_t p = 0; p < total; ++p)
+    reverse_pair_[reverse_fill_[pair_b_[p]]++] = static_cast<std::uint32_t>(p);
 
-  pair_load_.resize(total);
   stats_.pairs = total;
   if (has_clumps_) build_pair_groups();
 }
 
 void Simulation::build_pair_groups() {
   // Group the sphere pairs by the pair of bodies they join (two clumps can touch through several
-  // sphere pairs at once). Sorted by (body a, body b, pair index): deterministic.
+  // sphere pairs at once), ordered by (smaller body, larger body, pair index): deterministic. Two
+  // stable counting sorts, by the larger body and then by the smaller (least significant key
+  // first), give that order in O(pairs + bodies), where a comparison sort took a tenth of a clump
+  // deck's step.
   const std::size_t total = pair_a_.size();
-  std::vector<std::uint32_t> order(total);
-  std::iota(order.begin(), order.end(), 0u);
-  auto key = [&](std::uint32_t p) {
-    const std::uint64_t ba = sphere_body_[pair_a_[p]], bb = sphere_body_[pair_b_[p]];
-    return (std::min(ba, bb) << 32) | std::max(ba, bb);
+  const std::size_t bodies = num_bodies();
+  group_low_.resize(total);
+  group_high_.resize(total);
+  for (std::size_t p = 0; p < total; ++p) {
+    const std::uint32_t ba = sphere_body_[pair_a_[p]], bb = sphere_body_[pair_b_[p]];
+    group_low_[p] = std::min(ba, bb);
+    group_high_[p] = std::max(ba, bb);
+  }
+  auto stable_counting_sort = [&](const std::vector<std::uint32_t>& key, const std::vector<std::uint32_t>& in,
+                                  std::vector<std::uint32_t>& out) {
+    group_count_.assign(bodies + 1, 0);
+    for (const std::uint32_t p : in) ++group_count_[key[p] + 1];
+    std::partial_sum(group_count_.begin(), group_count_.end(), group_count_.begin());
+    out.resize(in.size());
+    for (const std::uint32_t p : in) out[group_count_[key[p]]++] = p;
   };
-  std::sort(order.begin(), order.end(), [&](std::uint32_t x, std::uint32_t y) {
-    const auto kx = key(x), ky = key(y);
-    return kx != ky ? kx < ky : x < y;
-  });
+  group_order_.resize(total);
+  std::iota(group_order_.begin(), group_order_.end(), 0u);
+  stable_counting_sort(group_high_, group_order_, pair_group_members_);
+  stable_counting_sort(group_low_, pair_group_members_, group_order_);
+  pair_group_members_.swap(group_order_);
+
   pair_group_of_.resize(total);
   pair_group_start_.clear();
-  pair_group_members_ = order;
   for (std::size_t i = 0; i < total; ++i) {
-    if (i == 0 || key(order[i]) != key(order[i - 1]))
+    const std::uint32_t p = pair_group_members_[i];
+    if (i == 0 || group_low_[p] != group_low_[pair_group_members_[i - 1]] ||
+        group_high_[p] != group_high_[pair_group_members_[i - 1]])
       pair_group_start_.push_back(static_cast<std::uint32_t>(i));
-    pair_group_of_[order[i]] = static_cast<std::uint32_t>(pair_group_start_.size() - 1);
+    pair_group_of_[p] = static_cast<std::uint32_t>(pair_group_start_.size() - 1);
   }
   pair_group_start_.push_back(static_cast<std::uint32_t>(total));
   pair_touch_normal_.assign(total, Vec3::Zero());

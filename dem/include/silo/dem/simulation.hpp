@@ -292,6 +292,8 @@ private:
   // of each touching pair (zero when apart), to share the damping among parallel contacts.
   std::vector<std::uint32_t> pair_group_of_, pair_group_start_, pair_group_members_;
   std::vector<Vec3> pair_touch_normal_;
+  // Scratch of build_pair_groups: each pair's two bodies, the sort's buckets and order.
+  std::vector<std::uint32_t> group_low_, group_high_, group_count_, group_order_;
   // Clumps only: last step's wall-contact normals of each body (CSR by body) with their sphere.
   std::vector<std::uint32_t> body_wall_start_, body_wall_sphere_;
   std::vector<Vec3> body_wall_normal_;
@@ -300,8 +302,10 @@ private:
   std::vector<std::uint32_t> saved_start_;
   std::vector<GlobalId> saved_partner_;
   std::vector<ContactHistory> saved_history_;
-  std::vector<std::vector<std::uint32_t>> thread_pairs_b_, thread_pairs_a_;
-  std::vector<std::vector<ContactHistory>> thread_pairs_history_;
+  // Per thread while the list is built: the second sphere of each pair found and the slot of its
+  // saved history (~0u: none).
+  std::vector<std::vector<std::uint32_t>> thread_pairs_b_, thread_pairs_source_;
+  std::vector<std::uint32_t> reverse_fill_;
 
   // Wall triangles binned on the same grid, and per-sphere candidate triangles.
   std::vector<std::uint32_t> cell_triangle_start_, cell_triangles_;
