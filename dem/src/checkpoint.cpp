@@ -269,9 +269,12 @@ void Simulation::load_state(CheckpointReader& in) {
   in.expect(sphere_offset_.size() == ns && sphere_radius_.size() == ns && sphere_material_.size() == ns &&
                 sphere_id_.size() == ns && sphere_position_.size() == ns && sphere_velocity_.size() == ns &&
                 sphere_force_.size() == ns && sphere_torque_.size() == ns &&
-                sphere_position_at_build_.size() == ns && wall_slot_count_.size() == ns &&
-                wall_slots_.size() == ns * max_wall_contacts_per_sphere,
+                sphere_position_at_build_.size() == ns && wall_slot_count_.size() == ns,
             "the sphere arrays differ in length");
+  for (const std::uint8_t slots : wall_slot_count_)
+    in.expect(slots <= max_wall_contacts_per_sphere, "a sphere with more wall contacts than it can hold");
+  index_wall_slots();
+  in.expect(wall_slot_start_.back() == wall_slots_.size(), "the wall contacts do not match their counts");
   in.expect(wall_impulse_.size() == num_wall_elements() && wall_force_.size() == num_wall_elements(),
             "the wall loads are for another number of wall elements");
 }

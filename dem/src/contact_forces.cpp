@@ -3,6 +3,10 @@
 // step in compute_forces, no virtual call per contact).
 #include "silo/dem/simulation.hpp"
 
+#include "thread_ranges.hpp"
+
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
@@ -156,242 +160,260 @@ void Simulation::compute_forces_with() {
   };
   constexpr int slots = max_wall_contacts_per_sphere;
   std::uint64_t wall_contacts = 0, dropped = 0;
-#pragma omp parallel for schedule(static) reduction(+ : wall_contacts, dropped) if (num_spheres_i > parallel_threshold)
-  for (std::int64_t is = 0; is < num_spheres_i; ++is) {
-    const auto s = static_cast<std::size_t>(is);
-    Vec3 f = sphere_force_[s], t = sphere_torque_[s];  // its own pairs' share (above)
-    for (std::uint32_t q = reverse_start_[s]; q < reverse_start_[s + 1]; ++q) {
-      const std::uint32_t p = reverse_pair_[q];
-      f -= pair_load_[p].force;
-      t += pair_load_[p].torque_b;
-    }
+  // The wall contacts are kept compact, by sphere (most spheres touch no wall): each thread reads
+  // the old slots of its own range of spheres and writes the new ones into a buffer of its own;
+  // the buffers, joined in thread order, are the new slots in sphere order.
+  const int threads = omp_get_max_threads();
+  thread_wall_slots_.resize(threads);
+  for (auto& buffer : thread_wall_slots_) buffer.clear();
+#pragma omp parallel num_threads(threads) reduction(+ : wall_contacts, dropped) if (num_spheres_i > parallel_threshold)
+  {
+    std::vector<WallContactSlot>& new_slots = thread_wall_slots_[omp_get_thread_num()];
+    const auto [range_begin, range_end] =
+        thread_range(num_spheres(), omp_get_num_threads(), omp_get_thread_num());
+    for (std::size_t s = range_begin; s < range_end; ++s) {
+      Vec3 f = sphere_force_[s], t = sphere_torque_[s];  // its own pairs' share (above)
+      for (std::uint32_t q = reverse_start_[s]; q < reverse_start_[s + 1]; ++q) {
+        const std::uint32_t p = reverse_pair_[q];
+        f -= pair_load_[p].force;
+        t += pair_load_[p].torque_b;
+      }
 
-    const Vec3 x = sphere_position_[s];
-    const double r = sphere_radius_[s];
-    const std::uint32_t body = sphere_body_[s];
+      const Vec3 x = sphere_position_[s];
+      const double r = sphere_radius_[s];
+      const std::uint32_t body = sphere_body_[s];
 
-    // Touching triangle features, then touching planes.
-    TriangleTouch touch[max_touching_triangles];
-    int touching = 0;
-    for (std::uint32_t q = candidate_start_[s]; q < candidate_start_[s + 1]; ++q) {
-      const std::uint32_t e = candidate_element_[q];
-      const std::uint32_t w = element_wall_[e];
-      const TriangleMeshWall& wall = walls_[w];
-      if (!wall.enabled()) continue;
-      const std::uint32_t tri_index = element_triangle_[e];
-      const auto& tri = wall.triangle(tri_index);
-      // The triangle is no closer than its plane: most candidates (within the skin) end here.
-      // The 1e-12 keeps the decision the closest-point test below would take, to the last bit.
-      if (std::abs(wall.plane_distance(tri_index, x)) >= r * (1.0 + 1e-12)) continue;
-      const ClosestPoint cp = closest_point_on_triangle(x, wall.vertices()[tri[0]], wall.vertices()[tri[1]],
-                                                        wall.vertices()[tri[2]]);
-      const double dist_sq = (x - cp.point).squaredNorm();
-      if (dist_sq >= r * r) continue;
-      if (touching == max_touching_triangles) {
-        ++dropped;
+      // Touching triangle features, then touching planes.
+      TriangleTouch touch[max_touching_triangles];
+      int touching = 0;
+      for (std::uint32_t q = candidate_start_[s]; q < candidate_start_[s + 1]; ++q) {
+        const std::uint32_t e = candidate_element_[q];
+        const std::uint32_t w = element_wall_[e];
+        const TriangleMeshWall& wall = walls_[w];
+        if (!wall.enabled()) continue;
+        const std::uint32_t tri_index = element_triangle_[e];
+        const auto& tri = wall.triangle(tri_index);
+        // The triangle is no closer than its plane: most candidates (within the skin) end here.
+        // The 1e-12 keeps the decision the closest-point test below would take, to the last bit.
+        if (std::abs(wall.plane_distance(tri_index, x)) >= r * (1.0 + 1e-12)) continue;
+        const ClosestPoint cp = closest_point_on_triangle(x, wall.vertices()[tri[0]], wall.vertices()[tri[1]],
+                                                          wall.vertices()[tri[2]]);
+        const double dist_sq = (x - cp.point).squaredNorm();
+        if (dist_sq >= r * r) continue;
+        if (touching == max_touching_triangles) {
+          ++dropped;
+          continue;
+        }
+        TriangleTouch& c = touch[touching++];
+        c.element = e;
+        c.wall = static_cast<std::int32_t>(w);
+        c.feature = static_cast<std::uint8_t>(cp.feature);
+        c.point = cp.point;
+        c.distance = std::sqrt(dist_sq);
+        c.normal = c.distance > 1e-12 * r ? Vec3((x - cp.point) / c.distance) : wall.face_normal(tri_index);
+        c.keep = true;
+        switch (cp.feature) {
+          case TriangleFeature::face:
+            c.feature_key = tri_index;
+            c.feature_vertices = {tri[0], tri[1]};
+            break;
+          case TriangleFeature::edge:
+            c.feature_key = wall.edge_id(tri_index, cp.index);
+            c.feature_vertices = {tri[cp.index], tri[(cp.index + 1) % 3]};
+            break;
+          case TriangleFeature::vertex:
+            c.feature_key = tri[cp.index];
+            c.feature_vertices = {tri[cp.index], tri[cp.index]};
+            break;
+        }
+      }
+      // Analytic planes (one-sided: they push towards their normal) join the list as features of
+      // their own wall id, -1 - plane index, so that every history lookup below happens before any
+      // slot of this sphere is rewritten.
+      for (std::size_t ip = 0; ip < planes_.size(); ++ip) {
+        const PlaneWall& plane = planes_[ip];
+        if (!plane.enabled) continue;
+        const double distance = (x - plane.point_m).dot(plane.normal);
+        if (distance >= r || distance <= -r) continue;
+        if (touching == max_touching_triangles) {
+          ++dropped;
+          continue;
+        }
+        TriangleTouch& c = touch[touching++];
+        c.element = plane_element(static_cast<int>(ip));
+        c.wall = static_cast<std::int32_t>(-1 - static_cast<std::int32_t>(ip));
+        c.feature = plane_feature;
+        c.feature_key = static_cast<std::uint32_t>(ip);
+        c.feature_vertices = {0, 0};
+        c.point = x - distance * plane.normal;
+        c.normal = plane.normal;
+        c.distance = distance;
+        c.keep = true;
+      }
+      // Most spheres of a bed touch no wall: they leave here, before the per-contact scratch
+      // arrays below are initialised (that set-up cost as much as the whole pair loop).
+      if (touching == 0) {
+        wall_slot_count_[s] = 0;
+        sphere_force_[s] = f;
+        sphere_torque_[s] = t;
         continue;
       }
-      TriangleTouch& c = touch[touching++];
-      c.element = e;
-      c.wall = static_cast<std::int32_t>(w);
-      c.feature = static_cast<std::uint8_t>(cp.feature);
-      c.point = cp.point;
-      c.distance = std::sqrt(dist_sq);
-      c.normal = c.distance > 1e-12 * r ? Vec3((x - cp.point) / c.distance) : wall.face_normal(tri_index);
-      c.keep = true;
-      switch (cp.feature) {
-        case TriangleFeature::face:
-          c.feature_key = tri_index;
-          c.feature_vertices = {tri[0], tri[1]};
-          break;
-        case TriangleFeature::edge:
-          c.feature_key = wall.edge_id(tri_index, cp.index);
-          c.feature_vertices = {tri[cp.index], tri[(cp.index + 1) % 3]};
-          break;
-        case TriangleFeature::vertex:
-          c.feature_key = tri[cp.index];
-          c.feature_vertices = {tri[cp.index], tri[cp.index]};
-          break;
-      }
-    }
-    // Analytic planes (one-sided: they push towards their normal) join the list as features of
-    // their own wall id, -1 - plane index, so that every history lookup below happens before any
-    // slot of this sphere is rewritten.
-    for (std::size_t ip = 0; ip < planes_.size(); ++ip) {
-      const PlaneWall& plane = planes_[ip];
-      if (!plane.enabled) continue;
-      const double distance = (x - plane.point_m).dot(plane.normal);
-      if (distance >= r || distance <= -r) continue;
-      if (touching == max_touching_triangles) {
-        ++dropped;
-        continue;
-      }
-      TriangleTouch& c = touch[touching++];
-      c.element = plane_element(static_cast<int>(ip));
-      c.wall = static_cast<std::int32_t>(-1 - static_cast<std::int32_t>(ip));
-      c.feature = plane_feature;
-      c.feature_key = static_cast<std::uint32_t>(ip);
-      c.feature_vertices = {0, 0};
-      c.point = x - distance * plane.normal;
-      c.normal = plane.normal;
-      c.distance = distance;
-      c.keep = true;
-    }
-    // Most spheres of a bed touch no wall: they leave here, before the per-contact scratch
-    // arrays below are initialised (that set-up cost as much as the whole pair loop).
-    if (touching == 0) {
-      wall_slot_count_[s] = 0;
-      sphere_force_[s] = f;
-      sphere_torque_[s] = t;
-      continue;
-    }
-    // One contact per touched surface feature (Hu et al.-style rules):
-    //  - an edge touched through two triangles, or a vertex through several, counts once;
-    //  - an edge or vertex belonging to a triangle that is touched on its face is dropped (on a
-    //    flat or convex mesh it is the same contact seen from a neighbour);
-    //  - contacts on one mesh whose normals differ by less than about 15 degrees are one contact
-    //    with a faceted smooth surface (the curved barrel) and are merged; contacts in a real
-    //    corner (the barrel-hopper crease, 35 degrees) stay separate.
-    auto triangle_has_vertex = [&](const TriangleTouch& face, std::uint32_t v) {
-      const auto& tri = walls_[face.wall].triangle(element_triangle_[face.element]);
-      return tri[0] == v || tri[1] == v || tri[2] == v;
-    };
-    for (int i = 0; i < touching; ++i) {
-      TriangleTouch& c = touch[i];
-      if (c.feature == static_cast<std::uint8_t>(TriangleFeature::face)) continue;
-      for (int j = 0; j < touching && c.keep; ++j) {
-        if (j == i || touch[j].wall != c.wall) continue;
-        const TriangleTouch& o = touch[j];
-        if (o.feature == static_cast<std::uint8_t>(TriangleFeature::face)) {
-          if (triangle_has_vertex(o, c.feature_vertices[0]) &&
-              triangle_has_vertex(o, c.feature_vertices[1])) {
+      // One contact per touched surface feature (Hu et al.-style rules):
+      //  - an edge touched through two triangles, or a vertex through several, counts once;
+      //  - an edge or vertex belonging to a triangle that is touched on its face is dropped (on a
+      //    flat or convex mesh it is the same contact seen from a neighbour);
+      //  - contacts on one mesh whose normals differ by less than about 15 degrees are one contact
+      //    with a faceted smooth surface (the curved barrel) and are merged; contacts in a real
+      //    corner (the barrel-hopper crease, 35 degrees) stay separate.
+      auto triangle_has_vertex = [&](const TriangleTouch& face, std::uint32_t v) {
+        const auto& tri = walls_[face.wall].triangle(element_triangle_[face.element]);
+        return tri[0] == v || tri[1] == v || tri[2] == v;
+      };
+      for (int i = 0; i < touching; ++i) {
+        TriangleTouch& c = touch[i];
+        if (c.feature == static_cast<std::uint8_t>(TriangleFeature::face)) continue;
+        for (int j = 0; j < touching && c.keep; ++j) {
+          if (j == i || touch[j].wall != c.wall) continue;
+          const TriangleTouch& o = touch[j];
+          if (o.feature == static_cast<std::uint8_t>(TriangleFeature::face)) {
+            if (triangle_has_vertex(o, c.feature_vertices[0]) &&
+                triangle_has_vertex(o, c.feature_vertices[1])) {
+              c.keep = false;
+            }
+          } else if (o.feature == c.feature && o.feature_key == c.feature_key && j < i) {
+            c.keep = false;  // the same edge or vertex reached through another triangle
+          } else if (c.feature == static_cast<std::uint8_t>(TriangleFeature::vertex) &&
+                     o.feature == static_cast<std::uint8_t>(TriangleFeature::edge) &&
+                     (o.feature_vertices[0] == c.feature_key || o.feature_vertices[1] == c.feature_key)) {
             c.keep = false;
           }
-        } else if (o.feature == c.feature && o.feature_key == c.feature_key && j < i) {
-          c.keep = false;  // the same edge or vertex reached through another triangle
-        } else if (c.feature == static_cast<std::uint8_t>(TriangleFeature::vertex) &&
-                   o.feature == static_cast<std::uint8_t>(TriangleFeature::edge) &&
-                   (o.feature_vertices[0] == c.feature_key || o.feature_vertices[1] == c.feature_key)) {
-          c.keep = false;
         }
       }
-    }
-    constexpr double same_surface_cos = 0.9659;  // cos 15 deg
-    for (int i = 0; i < touching; ++i) {
-      if (!touch[i].keep) continue;
-      for (int j = i + 1; j < touching; ++j) {
-        if (!touch[j].keep || touch[j].wall != touch[i].wall) continue;
-        if (touch[i].normal.dot(touch[j].normal) <= same_surface_cos) continue;
-        // One contact with the smooth surface the facets stand for: the deeper one, with the
-        // overlap-weighted mean normal, so that the force turns continuously (radially on a
-        // barrel) as a sphere crosses the crease between two facets.
-        TriangleTouch& deep = touch[j].distance < touch[i].distance ? touch[j] : touch[i];
-        TriangleTouch& shallow = &deep == &touch[i] ? touch[j] : touch[i];
-        const Vec3 n =
-            ((r - deep.distance) * deep.normal + (r - shallow.distance) * shallow.normal).normalized();
-        deep.normal = n;
-        deep.point = x - deep.distance * n;
-        shallow.keep = false;
-        if (!touch[i].keep) break;
-      }
-    }
-
-    // History of last step's wall contacts of this sphere: exact feature first, then the same
-    // mesh with a nearly equal normal (a sphere sliding from one triangle onto the next).
-    const std::size_t base = s * slots;
-    const int old_count = wall_slot_count_[s];
-    const WallContactSlot* old_slots = &wall_slots_[base];  // read before any slot is rewritten
-    bool old_used[slots] = {};
-    auto take_history = [&](std::int32_t wall, std::uint8_t feature, std::uint32_t key, const Vec3& n,
-                            bool exact) -> ContactHistory {
-      for (int j = 0; j < old_count; ++j) {
-        if (old_used[j] || old_slots[j].wall != wall) continue;
-        const bool match = exact ? (old_slots[j].feature == feature && old_slots[j].feature_key == key)
-                                 : old_slots[j].normal.dot(n) > same_surface_cos;
-        if (match) {
-          old_used[j] = true;
-          return old_slots[j].history;
+      constexpr double same_surface_cos = 0.9659;  // cos 15 deg
+      for (int i = 0; i < touching; ++i) {
+        if (!touch[i].keep) continue;
+        for (int j = i + 1; j < touching; ++j) {
+          if (!touch[j].keep || touch[j].wall != touch[i].wall) continue;
+          if (touch[i].normal.dot(touch[j].normal) <= same_surface_cos) continue;
+          // One contact with the smooth surface the facets stand for: the deeper one, with the
+          // overlap-weighted mean normal, so that the force turns continuously (radially on a
+          // barrel) as a sphere crosses the crease between two facets.
+          TriangleTouch& deep = touch[j].distance < touch[i].distance ? touch[j] : touch[i];
+          TriangleTouch& shallow = &deep == &touch[i] ? touch[j] : touch[i];
+          const Vec3 n =
+              ((r - deep.distance) * deep.normal + (r - shallow.distance) * shallow.normal).normalized();
+          deep.normal = n;
+          deep.point = x - deep.distance * n;
+          shallow.keep = false;
+          if (!touch[i].keep) break;
         }
       }
-      return ContactHistory{};
-    };
 
-    int count = 0;
-    auto add_wall_contact = [&](std::uint32_t element, std::int32_t wall, std::uint8_t feature,
-                                std::uint32_t key, const Vec3& n, double distance, const Vec3& point,
-                                const Vec3& wall_velocity, int material, const ContactHistory& history_in) {
-      const double overlap = r - distance;
-      const Vec3 arm = -(r - 0.5 * overlap) * n;
-      ContactKinematics k;
-      k.normal = n;
-      k.overlap_m = overlap;
-      k.relative_velocity = sphere_velocity_[s] + angular_velocity_[body].cross(arm) - wall_velocity;
-      k.relative_angular_velocity = angular_velocity_[body];
-      k.effective_radius_m = r;
-      k.effective_mass_kg = mass_[body];
-      if (has_clumps_ && body_num_spheres_[body] > 1)
-        k.effective_mass_kg /= parallel_wall_contacts(s, body, n);
-      k.rolling_inertia_kg_m2 = rolling_inertia_of(mass_[body], r);
-      const PairCoefficients& coeff = pair_table_(sphere_material_[s], material);
-      ContactHistory history = history_in;
-      double normal_stiffness = 0.0;
-      const ContactResult res = Normal::force(k, coeff, history, dt, normal_stiffness);
-      const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, res.normal_force_N, normal_stiffness,
-                                           history, dt, rolling_damping);
-      f += res.force;
-      t += arm.cross(res.force) + rolling;
-      ++wall_contacts;
-      if (count == slots) {
-        ++dropped;  // applied to the sphere, but neither remembered nor booked on the wall
-        return;
+      // History of last step's wall contacts of this sphere: exact feature first, then the same
+      // mesh with a nearly equal normal (a sphere sliding from one triangle onto the next).
+      const int old_count = wall_slot_count_[s];
+      const WallContactSlot* old_slots = wall_slots_.data() + wall_slot_start_[s];
+      bool old_used[slots] = {};
+      auto take_history = [&](std::int32_t wall, std::uint8_t feature, std::uint32_t key, const Vec3& n,
+                              bool exact) -> ContactHistory {
+        for (int j = 0; j < old_count; ++j) {
+          if (old_used[j] || old_slots[j].wall != wall) continue;
+          const bool match = exact ? (old_slots[j].feature == feature && old_slots[j].feature_key == key)
+                                   : old_slots[j].normal.dot(n) > same_surface_cos;
+          if (match) {
+            old_used[j] = true;
+            return old_slots[j].history;
+          }
+        }
+        return ContactHistory{};
+      };
+
+      int count = 0;
+      auto add_wall_contact = [&](std::uint32_t element, std::int32_t wall, std::uint8_t feature,
+                                  std::uint32_t key, const Vec3& n, double distance, const Vec3& point,
+                                  const Vec3& wall_velocity, int material, const ContactHistory& history_in) {
+        const double overlap = r - distance;
+        const Vec3 arm = -(r - 0.5 * overlap) * n;
+        ContactKinematics k;
+        k.normal = n;
+        k.overlap_m = overlap;
+        k.relative_velocity = sphere_velocity_[s] + angular_velocity_[body].cross(arm) - wall_velocity;
+        k.relative_angular_velocity = angular_velocity_[body];
+        k.effective_radius_m = r;
+        k.effective_mass_kg = mass_[body];
+        if (has_clumps_ && body_num_spheres_[body] > 1)
+          k.effective_mass_kg /= parallel_wall_contacts(s, body, n);
+        k.rolling_inertia_kg_m2 = rolling_inertia_of(mass_[body], r);
+        const PairCoefficients& coeff = pair_table_(sphere_material_[s], material);
+        ContactHistory history = history_in;
+        double normal_stiffness = 0.0;
+        const ContactResult res = Normal::force(k, coeff, history, dt, normal_stiffness);
+        const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, res.normal_force_N, normal_stiffness,
+                                             history, dt, rolling_damping);
+        f += res.force;
+        t += arm.cross(res.force) + rolling;
+        ++wall_contacts;
+        if (count == slots) {
+          ++dropped;  // applied to the sphere, but neither remembered nor booked on the wall
+          return;
+        }
+        ++count;
+        WallContactSlot& slot = new_slots.emplace_back();
+        slot.element = element;
+        slot.wall = wall;
+        slot.feature = feature;
+        slot.feature_key = key;
+        slot.normal = n;
+        slot.history = history;
+        slot.force_on_wall_N = -res.force;
+        slot.contact_point_m = point;
+        slot.elastic_energy_J =
+            0.4 * (2.0 / 3.0) * 2.0 * coeff.effective_youngs_Pa * std::sqrt(r * overlap) * overlap * overlap;
+      };
+
+      ContactHistory touch_history[max_touching_triangles];
+      bool matched[max_touching_triangles] = {};
+      for (int i = 0; i < touching; ++i) {
+        if (!touch[i].keep) continue;
+        const int before = static_cast<int>(std::count(old_used, old_used + slots, true));
+        touch_history[i] =
+            take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, true);
+        matched[i] = static_cast<int>(std::count(old_used, old_used + slots, true)) > before;
       }
-      WallContactSlot& slot = wall_slots_[base + count++];
-      slot.element = element;
-      slot.wall = wall;
-      slot.feature = feature;
-      slot.feature_key = key;
-      slot.normal = n;
-      slot.history = history;
-      slot.force_on_wall_N = -res.force;
-      slot.contact_point_m = point;
-      slot.elastic_energy_J =
-          0.4 * (2.0 / 3.0) * 2.0 * coeff.effective_youngs_Pa * std::sqrt(r * overlap) * overlap * overlap;
-    };
-
-    ContactHistory touch_history[max_touching_triangles];
-    bool matched[max_touching_triangles] = {};
-    for (int i = 0; i < touching; ++i) {
-      if (!touch[i].keep) continue;
-      const int before = static_cast<int>(std::count(old_used, old_used + slots, true));
-      touch_history[i] =
-          take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, true);
-      matched[i] = static_cast<int>(std::count(old_used, old_used + slots, true)) > before;
-    }
-    for (int i = 0; i < touching; ++i) {
-      if (!touch[i].keep || matched[i]) continue;
-      touch_history[i] =
-          take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, false);
-    }
-    for (int i = 0; i < touching; ++i) {
-      if (!touch[i].keep) continue;
-      Vec3 wall_velocity;
-      int wall_material;
-      if (touch[i].wall >= 0) {
-        wall_velocity = walls_[touch[i].wall].velocity();
-        wall_material = walls_[touch[i].wall].material();
-      } else {
-        const PlaneWall& plane = planes_[-1 - touch[i].wall];
-        wall_velocity = plane.velocity;
-        wall_material = plane.material;
+      for (int i = 0; i < touching; ++i) {
+        if (!touch[i].keep || matched[i]) continue;
+        touch_history[i] =
+            take_history(touch[i].wall, touch[i].feature, touch[i].feature_key, touch[i].normal, false);
       }
-      add_wall_contact(touch[i].element, touch[i].wall, touch[i].feature, touch[i].feature_key,
-                       touch[i].normal, touch[i].distance, touch[i].point, wall_velocity, wall_material,
-                       touch_history[i]);
-    }
+      for (int i = 0; i < touching; ++i) {
+        if (!touch[i].keep) continue;
+        Vec3 wall_velocity;
+        int wall_material;
+        if (touch[i].wall >= 0) {
+          wall_velocity = walls_[touch[i].wall].velocity();
+          wall_material = walls_[touch[i].wall].material();
+        } else {
+          const PlaneWall& plane = planes_[-1 - touch[i].wall];
+          wall_velocity = plane.velocity;
+          wall_material = plane.material;
+        }
+        add_wall_contact(touch[i].element, touch[i].wall, touch[i].feature, touch[i].feature_key,
+                         touch[i].normal, touch[i].distance, touch[i].point, wall_velocity, wall_material,
+                         touch_history[i]);
+      }
 
-    wall_slot_count_[s] = static_cast<std::uint8_t>(count);
-    sphere_force_[s] = f;
-    sphere_torque_[s] = t;
+      wall_slot_count_[s] = static_cast<std::uint8_t>(count);
+      sphere_force_[s] = f;
+      sphere_torque_[s] = t;
+    }
+  }
+  {
+    std::size_t total = 0;
+    for (const auto& buffer : thread_wall_slots_) total += buffer.size();
+    wall_slots_.resize(total);
+    auto out = wall_slots_.begin();
+    for (const auto& buffer : thread_wall_slots_) out = std::copy(buffer.begin(), buffer.end(), out);
+    index_wall_slots();
   }
   stats_.wall_contacts = wall_contacts;
   stats_.dropped_wall_contacts += dropped;
@@ -422,12 +444,11 @@ void Simulation::snapshot_body_wall_normals() {
   std::partial_sum(body_wall_start_.begin(), body_wall_start_.end(), body_wall_start_.begin());
   body_wall_sphere_.resize(body_wall_start_.back());
   body_wall_normal_.resize(body_wall_start_.back());
-  std::vector<std::uint32_t>::size_type next = 0;
-  for (std::size_t s = 0; s < num_spheres(); ++s) {  // spheres are contiguous per body
-    for (int k = 0; k < wall_slot_count_[s]; ++k) {
-      body_wall_sphere_[next] = static_cast<std::uint32_t>(s);
-      body_wall_normal_[next] = wall_slots_[s * max_wall_contacts_per_sphere + k].normal;
-      ++next;
+  // Spheres are contiguous per body, so the slots in sphere order are in body order too.
+  for (std::size_t s = 0; s < num_spheres(); ++s) {
+    for (std::uint32_t i = wall_slot_start_[s]; i < wall_slot_start_[s + 1]; ++i) {
+      body_wall_sphere_[i] = static_cast<std::uint32_t>(s);
+      body_wall_normal_[i] = wall_slots_[i].normal;
     }
   }
 }
@@ -436,19 +457,22 @@ void Simulation::accumulate_wall_loads(bool accumulate_impulses) {
   // Serial on purpose: the sums are then the same for any number of threads.
   std::fill(wall_force_.begin(), wall_force_.end(), Vec3::Zero());
   const double dt = settings_.time_step_s;
-  constexpr int slots = max_wall_contacts_per_sphere;
-  for (std::size_t s = 0; s < num_spheres(); ++s) {
-    for (int k = 0; k < wall_slot_count_[s]; ++k) {
-      const WallContactSlot& slot = wall_slots_[s * slots + k];
-      wall_force_[slot.element] += slot.force_on_wall_N;
-      if (accumulate_impulses) {
-        wall_impulse_[slot.element].impulse_N_s += dt * slot.force_on_wall_N;
-        wall_impulse_[slot.element].moment_impulse_N_m_s +=
-            dt * slot.contact_point_m.cross(slot.force_on_wall_N);
-      }
+  for (const WallContactSlot& slot : wall_slots_) {  // in sphere order
+    wall_force_[slot.element] += slot.force_on_wall_N;
+    if (accumulate_impulses) {
+      wall_impulse_[slot.element].impulse_N_s += dt * slot.force_on_wall_N;
+      wall_impulse_[slot.element].moment_impulse_N_m_s +=
+          dt * slot.contact_point_m.cross(slot.force_on_wall_N);
     }
   }
   if (accumulate_impulses) impulse_window_s_ += dt;
+}
+
+void Simulation::index_wall_slots() {
+  wall_slot_start_.resize(wall_slot_count_.size() + 1);
+  wall_slot_start_[0] = 0;
+  for (std::size_t s = 0; s < wall_slot_count_.size(); ++s)
+    wall_slot_start_[s + 1] = wall_slot_start_[s] + wall_slot_count_[s];
 }
 
 }  // namespace silo::dem

@@ -3,6 +3,8 @@
 // and wall-candidate lists are built per sphere, and contact histories carry over by global id.
 #include "silo/dem/simulation.hpp"
 
+#include "thread_ranges.hpp"
+
 #include <omp.h>
 
 #include <algorithm>
@@ -14,14 +16,6 @@ namespace {
 
 bool has_history(const ContactHistory& h) {
   return h.tangential_displacement.squaredNorm() > 0.0 || h.rolling_torque.squaredNorm() > 0.0;
-}
-
-/// Splits [0, n) into `parts` contiguous ranges, the same way for any caller.
-std::pair<std::size_t, std::size_t> chunk(std::size_t n, int parts, int part) {
-  const std::size_t base = n / parts, extra = n % parts;
-  const std::size_t p = static_cast<std::size_t>(part);
-  const std::size_t begin = p * base + std::min(p, extra);
-  return {begin, begin + base + (p < extra ? 1 : 0)};
 }
 
 }  // namespace
@@ -160,7 +154,7 @@ void Simulation::build_pair_list() {
     // over from the previous list by global id: here only its slot there is noted.
     const int t = omp_get_thread_num();
     const int team = omp_get_num_threads();
-    const auto [begin, end] = chunk(n, team, t);
+    const auto [begin, end] = thread_range(n, team, t);
     auto& list_b = thread_pairs_b_[t];
     auto& list_source = thread_pairs_source_[t];
     list_b.clear();
@@ -343,7 +337,7 @@ void Simulation::build_wall_candidates() {
 #pragma omp parallel num_threads(threads) if (static_cast <std::int64_t>(n) > parallel_threshold)
   {
     const int t = omp_get_thread_num();
-    const auto [begin, end] = chunk(n, omp_get_num_threads(), t);
+    const auto [begin, end] = thread_range(n, omp_get_num_threads(), t);
     auto& list = lists[t];
     for (std::size_t s = begin; s < end; ++s) {
       const std::size_t c = sphere_cell_[s];

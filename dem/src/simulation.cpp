@@ -91,7 +91,10 @@ int Simulation::add_wall(TriangleMeshWall wall) {
   }
   wall_impulse_.assign(num_wall_elements(), WallImpulse{});
   wall_force_.assign(num_wall_elements(), Vec3::Zero());
-  for (auto& count : wall_slot_count_) count = 0;  // element numbering changed
+  // The element numbering changed: the wall contacts are forgotten.
+  std::fill(wall_slot_count_.begin(), wall_slot_count_.end(), std::uint8_t{0});
+  wall_slots_.clear();
+  index_wall_slots();
   walls_binned_ = false;
   lists_valid_ = false;
   return static_cast<int>(walls_.size() - 1);
@@ -154,8 +157,8 @@ GlobalId Simulation::add_body(int shape_index, const Vec3& position, const Quat&
     sphere_torque_.push_back(Vec3::Zero());
     sphere_position_at_build_.push_back(sphere_position_.back());
     wall_slot_count_.push_back(0);
-    wall_slots_.resize(wall_slot_count_.size() * max_wall_contacts_per_sphere);
   }
+  index_wall_slots();
   lists_valid_ = false;
   return id;
 }
@@ -221,16 +224,18 @@ void Simulation::apply_sphere_permutation(const std::vector<std::uint32_t>& new_
   permute_spheres(sphere_force_);
   permute_spheres(sphere_torque_);
   permute_spheres(sphere_position_at_build_);
-  permute_spheres(wall_slot_count_);
   {
-    constexpr int k_slots = max_wall_contacts_per_sphere;
-    std::vector<WallContactSlot> out(sphere_new_to_old.size() * k_slots);
-    for (std::size_t ns = 0; ns < sphere_new_to_old.size(); ++ns) {
-      const std::size_t os = sphere_new_to_old[ns];
-      for (int k = 0; k < wall_slot_count_[ns]; ++k) out[ns * k_slots + k] = wall_slots_[os * k_slots + k];
+    // The compact wall contacts follow their spheres.
+    std::vector<WallContactSlot> out;
+    out.reserve(wall_slots_.size());
+    for (const auto os : sphere_new_to_old) {
+      out.insert(out.end(), wall_slots_.begin() + wall_slot_start_[os],
+                 wall_slots_.begin() + wall_slot_start_[os + 1]);
     }
     wall_slots_.swap(out);
   }
+  permute_spheres(wall_slot_count_);
+  index_wall_slots();
   sphere_body_.resize(sphere_new_to_old.size());
   for (std::size_t nb = 0; nb < new_to_old.size(); ++nb) {
     for (std::uint32_t k = 0; k < body_num_spheres_[nb]; ++k) {
@@ -355,11 +360,7 @@ double Simulation::elastic_energy_J() const {
       e += 8.0 / 15.0 * e_star * std::sqrt(r_eff) * std::pow(delta, 2.5);
     }
   }
-  for (std::size_t s = 0; s < num_spheres(); ++s) {
-    for (int k = 0; k < wall_slot_count_[s]; ++k) {
-      e += wall_slots_[s * max_wall_contacts_per_sphere + k].elastic_energy_J;
-    }
-  }
+  for (const WallContactSlot& slot : wall_slots_) e += slot.elastic_energy_J;
   return e;
 }
 

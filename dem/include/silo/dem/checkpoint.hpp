@@ -42,7 +42,7 @@ inline constexpr bool is_checkpoint_bytes_v =
 
 class CheckpointWriter {
 public:
-  static constexpr std::uint32_t format_version = 1;
+  static constexpr std::uint32_t format_version = 2;  // 2: wall contacts stored compact
 
   /// Writes the magic word and the format version.
   explicit CheckpointWriter(std::ostream& out);

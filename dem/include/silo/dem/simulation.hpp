@@ -211,6 +211,7 @@ private:
   void setup_grid();
   void build_pair_groups();
   void snapshot_body_wall_normals();
+  void index_wall_slots();  // wall_slot_start_ from wall_slot_count_
 
   void check_time_step();
   // checkpoint.cpp: what save_state and load_state move, in the stream's order
@@ -256,9 +257,12 @@ private:
   std::vector<Vec3> sphere_position_, sphere_velocity_;
   std::vector<Vec3> sphere_force_, sphere_torque_;  // about the sphere centre
   std::vector<Vec3> sphere_position_at_build_;
-  std::vector<WallContactSlot> wall_slots_;  // wall contacts of sphere s at [s * K, s * K + count)  //
-                                             // max_wall_contacts_per_sphere per sphere
+  // Wall contacts, compact by sphere: those of sphere s at [wall_slot_start_[s], wall_slot_start_[s + 1])
+  // (at most max_wall_contacts_per_sphere; the starts follow from the counts).
+  std::vector<WallContactSlot> wall_slots_;
   std::vector<std::uint8_t> wall_slot_count_;
+  std::vector<std::uint32_t> wall_slot_start_ = {0};
+  std::vector<std::vector<WallContactSlot>> thread_wall_slots_;  // per thread, while they are rewritten
   GlobalId next_sphere_id_ = 0;
   double max_sphere_radius_ = 0.0;
 
