@@ -217,6 +217,21 @@ private:
   struct sigaction old_[3] = {};
 };
 
+/// A line of /proc/self/status ("VmRSS", "VmHWM") in bytes; -1 where the system has none.
+double process_memory_B(const std::string& field) {
+  std::ifstream status("/proc/self/status");
+  std::string line;
+  while (std::getline(status, line)) {
+    if (line.rfind(field + ":", 0) == 0) {
+      std::istringstream in(line.substr(field.size() + 1));
+      double kib = -1.0;
+      in >> kib;
+      return kib >= 0.0 ? 1024.0 * kib : -1.0;
+    }
+  }
+  return -1.0;
+}
+
 /// Pushes a file's (or a folder's) data from the page cache to the disk: a checkpoint is only as
 /// good as the bytes of the series it refers to, after a power cut too.
 void sync_to_disk(const std::filesystem::path& path) {
@@ -568,8 +583,14 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     if (markers) markers->update(sim);
   };
   double body_steps = restored.body_steps;
+  // Memory per particle: the growth of the resident set from here (the model set up, the walls
+  // meshed, no bean yet in a fresh run) to its peak, over the most beans present at once.
+  const double resident_at_start_B = process_memory_B("VmRSS");
+  std::size_t most_bodies = 0, most_spheres = 0;
   observers.after_step = [&](const dem::Simulation& s, dem::DischargePhase) {
     body_steps += static_cast<double>(s.num_bodies());
+    most_bodies = std::max(most_bodies, s.num_bodies());
+    most_spheres = std::max(most_spheres, s.num_spheres());
     if (s.time_s() + 0.5 * s.time_step_s() >= next_sensor) {
       std::vector<double> row{s.time_s()};
       std::vector<double> shear;
@@ -783,6 +804,24 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   const auto& stats = sim.neighbor_statistics();
   if (!rest_record.is_null()) summary["rest"] = rest_record;
   summary["neighbor_list_rebuilds"] = stats.rebuilds;
+  {
+    const double peak_B = process_memory_B("VmHWM");
+    nlohmann::json memory;
+    memory["resident_at_start_B"] = resident_at_start_B;
+    memory["peak_resident_B"] = peak_B;
+    memory["most_bodies"] = most_bodies;
+    memory["most_spheres"] = most_spheres;
+    const bool known = peak_B > 0.0 && resident_at_start_B > 0.0 && most_bodies > 0;
+    memory["per_particle_B"] =
+        known ? nlohmann::json((peak_B - resident_at_start_B) / static_cast<double>(most_bodies))
+              : nlohmann::json();
+    memory["note"] =
+        std::string("peak resident set (VmHWM) less the resident set before the first step of ") +
+        (resume ? "this run segment (resumed: the state was already loaded, so the growth is a lower bound)"
+                : "the run (model and walls set up, no bean yet)") +
+        ", over the most beans present at once";
+    summary["memory"] = memory;
+  }
   summary["dropped_wall_contacts"] = stats.dropped_wall_contacts;
   {
     std::ofstream f(dem_dir / "summary.json");
