@@ -68,7 +68,7 @@ void Simulation::compute_forces_with() {
   // The normals of this step come first, in a pass of their own (read-only in the force loop).
   constexpr double parallel_cos = 0.95;
   if (has_clumps_) {
-#pragma omp parallel for schedule(static) if (num_pairs > parallel_threshold)
+#pragma omp parallel for schedule(dynamic, 1024) if (num_pairs > parallel_threshold)
     for (std::int64_t ip = 0; ip < num_pairs; ++ip) {
       const auto p = static_cast<std::size_t>(ip);
       const Vec3 d = sphere_position_[pair_a_[p]] - sphere_position_[pair_b_[p]];
@@ -92,7 +92,9 @@ void Simulation::compute_forces_with() {
   // start at +0 and are never -0).
   const auto num_spheres_i = static_cast<std::int64_t>(num_spheres());
   std::uint64_t contacts = 0;
-#pragma omp parallel for schedule(static) reduction(+ : contacts) if (num_pairs > parallel_threshold)
+  // Dynamic chunks: a sphere in the bed has many pairs, one falling onto it few (each sphere's
+  // sums are its own, so the split changes no bit).
+#pragma omp parallel for schedule(dynamic, 128) reduction(+ : contacts) if (num_pairs > parallel_threshold)
   for (std::int64_t ia = 0; ia < num_spheres_i; ++ia) {
     const auto a = static_cast<std::uint32_t>(ia);
     Vec3 f_a = Vec3::Zero(), t_a = Vec3::Zero();
@@ -160,17 +162,18 @@ void Simulation::compute_forces_with() {
   };
   constexpr int slots = max_wall_contacts_per_sphere;
   std::uint64_t wall_contacts = 0, dropped = 0;
-  // The wall contacts are kept compact, by sphere (most spheres touch no wall): each thread reads
-  // the old slots of its own range of spheres and writes the new ones into a buffer of its own;
-  // the buffers, joined in thread order, are the new slots in sphere order.
+  // The wall contacts are kept compact, by sphere (most spheres touch no wall): each block of
+  // spheres reads their old slots and writes the new ones into a buffer of its own; the buffers,
+  // joined in block order, are the new slots in sphere order. The blocks go to the threads as they
+  // come free (a sphere at a wall costs many times one inside the bed).
   const int threads = omp_get_max_threads();
-  thread_wall_slots_.resize(threads);
-  for (auto& buffer : thread_wall_slots_) buffer.clear();
-#pragma omp parallel num_threads(threads) reduction(+ : wall_contacts, dropped) if (num_spheres_i > parallel_threshold)
-  {
-    std::vector<WallContactSlot>& new_slots = thread_wall_slots_[omp_get_thread_num()];
-    const auto [range_begin, range_end] =
-        thread_range(num_spheres(), omp_get_num_threads(), omp_get_thread_num());
+  const int blocks = work_blocks(num_spheres(), threads);
+  block_wall_slots_.resize(blocks);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) reduction(+ : wall_contacts, dropped) if (blocks > 1)
+  for (int block = 0; block < blocks; ++block) {
+    std::vector<WallContactSlot>& new_slots = block_wall_slots_[block];
+    new_slots.clear();
+    const auto [range_begin, range_end] = thread_range(num_spheres(), blocks, block);
     for (std::size_t s = range_begin; s < range_end; ++s) {
       Vec3 f = sphere_force_[s], t = sphere_torque_[s];  // its own pairs' share (above)
       for (std::uint32_t q = reverse_start_[s]; q < reverse_start_[s + 1]; ++q) {
@@ -409,10 +412,10 @@ void Simulation::compute_forces_with() {
   }
   {
     std::size_t total = 0;
-    for (const auto& buffer : thread_wall_slots_) total += buffer.size();
+    for (const auto& buffer : block_wall_slots_) total += buffer.size();
     wall_slots_.resize(total);
     auto out = wall_slots_.begin();
-    for (const auto& buffer : thread_wall_slots_) out = std::copy(buffer.begin(), buffer.end(), out);
+    for (const auto& buffer : block_wall_slots_) out = std::copy(buffer.begin(), buffer.end(), out);
     index_wall_slots();
   }
   stats_.wall_contacts = wall_contacts;
@@ -421,7 +424,7 @@ void Simulation::compute_forces_with() {
   // ---- 3. per body: gravity, the sum of its spheres and their moments about the centre -------
   const auto num_bodies_i = static_cast<std::int64_t>(num_bodies());
   const Vec3 g = settings_.gravity_m_s2;
-#pragma omp parallel for schedule(static) if (num_bodies_i > parallel_threshold)
+#pragma omp parallel for schedule(dynamic, 256) if (num_bodies_i > parallel_threshold)
   for (std::int64_t ib = 0; ib < num_bodies_i; ++ib) {
     const auto b = static_cast<std::size_t>(ib);
     const std::uint32_t first = body_first_sphere_[b];

@@ -142,21 +142,20 @@ void Simulation::bin_spheres() {
 void Simulation::build_pair_list() {
   const std::size_t n = num_spheres();
   const int threads = omp_get_max_threads();
-  thread_pairs_b_.resize(threads);
-  thread_pairs_source_.resize(threads);
+  const int blocks = work_blocks(n, threads);
+  block_pairs_b_.resize(blocks);
+  block_pairs_source_.resize(blocks);
   pair_start_.assign(n + 1, 0);
   constexpr std::uint32_t no_history = ~std::uint32_t{0};
 
-#pragma omp parallel num_threads(threads) if (static_cast <std::int64_t>(n) > parallel_threshold)
-  {
-    // Each thread lists the pairs of its own range of first spheres a, in order; the counts go
-    // straight into pair_start_[a + 1] (each a has one owner). The history of a pair is carried
-    // over from the previous list by global id: here only its slot there is noted.
-    const int t = omp_get_thread_num();
-    const int team = omp_get_num_threads();
-    const auto [begin, end] = thread_range(n, team, t);
-    auto& list_b = thread_pairs_b_[t];
-    auto& list_source = thread_pairs_source_[t];
+  // Each block of first spheres a lists its pairs, in order; the counts go straight into
+  // pair_start_[a + 1] (each a has one owner). The history of a pair is carried over from the
+  // previous list by global id: here only its slot there is noted.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1)
+  for (int block = 0; block < blocks; ++block) {
+    const auto [begin, end] = thread_range(n, blocks, block);
+    auto& list_b = block_pairs_b_[block];
+    auto& list_source = block_pairs_source_[block];
     list_b.clear();
     list_source.clear();
     for (std::size_t a = begin; a < end; ++a) {
@@ -201,17 +200,19 @@ void Simulation::build_pair_list() {
       }
       pair_start_[a + 1] = static_cast<std::uint32_t>(list_b.size() - listed_before);
     }
-#pragma omp barrier
-#pragma omp single
-    {
-      std::partial_sum(pair_start_.begin(), pair_start_.end(), pair_start_.begin());
-      const std::size_t total = pair_start_[n];
-      pair_a_.resize(total);
-      pair_b_.resize(total);
-      pair_history_.resize(total);
-      pair_load_.resize(total);
-    }  // implicit barrier: the offsets are known to every thread
-    // Each thread writes its own pairs at their place in the merged list.
+  }
+  std::partial_sum(pair_start_.begin(), pair_start_.end(), pair_start_.begin());
+  const std::size_t total = pair_start_[n];
+  pair_a_.resize(total);
+  pair_b_.resize(total);
+  pair_history_.resize(total);
+  pair_load_.resize(total);
+  // Each block writes its pairs at their place in the merged list.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1)
+  for (int block = 0; block < blocks; ++block) {
+    const auto [begin, end] = thread_range(n, blocks, block);
+    const auto& list_b = block_pairs_b_[block];
+    const auto& list_source = block_pairs_source_[block];
     const std::size_t offset = pair_start_[begin];
     for (std::size_t a = begin; a < end; ++a) {
       for (std::uint32_t p = pair_start_[a]; p < pair_start_[a + 1]; ++p)
@@ -223,7 +224,6 @@ void Simulation::build_pair_list() {
           list_source[i] == no_history ? ContactHistory{} : saved_history_[list_source[i]];
     }
   }
-  const std::size_t total = pair_a_.size();
 
   // Reverse index (the pairs in which a sphere is b, in pair order): a counting sort by b.
   reverse_start_.assign(n + 1, 0);
@@ -333,12 +333,14 @@ void Simulation::build_wall_candidates() {
     return;
   }
   const int threads = omp_get_max_threads();
-  std::vector<std::vector<std::uint32_t>> lists(threads);
-#pragma omp parallel num_threads(threads) if (static_cast <std::int64_t>(n) > parallel_threshold)
-  {
-    const int t = omp_get_thread_num();
-    const auto [begin, end] = thread_range(n, omp_get_num_threads(), t);
-    auto& list = lists[t];
+  const int blocks = work_blocks(n, threads);
+  block_candidates_.resize(blocks);
+  // Blocks of spheres handed out as threads come free: the spheres at a wall cost the most.
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1)
+  for (int block = 0; block < blocks; ++block) {
+    const auto [begin, end] = thread_range(n, blocks, block);
+    auto& list = block_candidates_[block];
+    list.clear();
     for (std::size_t s = begin; s < end; ++s) {
       const std::size_t c = sphere_cell_[s];
       const Vec3& x = sphere_position_[s];
@@ -362,9 +364,8 @@ void Simulation::build_wall_candidates() {
   }
   std::partial_sum(candidate_start_.begin(), candidate_start_.end(), candidate_start_.begin());
   candidate_element_.reserve(candidate_start_.back());
-  for (int t = 0; t < threads; ++t) {
-    candidate_element_.insert(candidate_element_.end(), lists[t].begin(), lists[t].end());
-  }
+  for (const auto& list : block_candidates_)
+    candidate_element_.insert(candidate_element_.end(), list.begin(), list.end());
   stats_.wall_candidates = candidate_element_.size();
 }
 

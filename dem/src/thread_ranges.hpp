@@ -16,4 +16,13 @@ inline std::pair<std::size_t, std::size_t> thread_range(std::size_t n, int parts
   return {begin, begin + base + (p < extra ? 1 : 0)};
 }
 
+/// How many blocks a loop over n items is cut into when the blocks are handed out to the threads
+/// as they come free (the cost per item varies a lot: a bed below, falling beans above), and each
+/// block writes a buffer of its own that is joined in block order. One block on one thread.
+inline int work_blocks(std::size_t n, int threads) {
+  if (threads <= 1) return 1;
+  return static_cast<int>(
+      std::max<std::size_t>(1, std::min<std::size_t>(n / 256, 16 * static_cast<std::size_t>(threads))));
+}
+
 }  // namespace silo::dem

@@ -9,7 +9,10 @@
 // Determinism: every parallel loop writes only to the elements it owns (the pair loop runs over
 // first spheres and sums their share in pair order; the second sphere's share goes to a per-pair
 // array, gathered per sphere in a fixed order; wall impulses are summed serially from per-sphere
-// slots), so a run is bitwise identical for any number of threads.
+// slots), so a run is bitwise identical for any number of threads. Hence also any split of the
+// loops among the threads: they are handed out in dynamic chunks, which balance a bed below and
+// falling beans above, and two cores of unequal speed (what a VM's vCPUs often are); where items
+// write into buffers, the buffers belong to fixed blocks of items and are joined in block order.
 #pragma once
 
 #include "silo/dem/contact/contact_law_factory.hpp"
@@ -262,7 +265,7 @@ private:
   std::vector<WallContactSlot> wall_slots_;
   std::vector<std::uint8_t> wall_slot_count_;
   std::vector<std::uint32_t> wall_slot_start_ = {0};
-  std::vector<std::vector<WallContactSlot>> thread_wall_slots_;  // per thread, while they are rewritten
+  std::vector<std::vector<WallContactSlot>> block_wall_slots_;  // per block of spheres, while rewritten
   GlobalId next_sphere_id_ = 0;
   double max_sphere_radius_ = 0.0;
 
@@ -306,9 +309,9 @@ private:
   std::vector<std::uint32_t> saved_start_;
   std::vector<GlobalId> saved_partner_;
   std::vector<ContactHistory> saved_history_;
-  // Per thread while the list is built: the second sphere of each pair found and the slot of its
-  // saved history (~0u: none).
-  std::vector<std::vector<std::uint32_t>> thread_pairs_b_, thread_pairs_source_;
+  // Per block of first spheres while the list is built: the second sphere of each pair found and
+  // the slot of its saved history (~0u: none); and per block the wall candidates found.
+  std::vector<std::vector<std::uint32_t>> block_pairs_b_, block_pairs_source_, block_candidates_;
   std::vector<std::uint32_t> reverse_fill_;
 
   // Wall triangles binned on the same grid, and per-sphere candidate triangles.
