@@ -27,7 +27,8 @@ void Simulation::kick(double half_dt) {
 void Simulation::drift(double dt) {
   const auto n = static_cast<std::int64_t>(num_bodies());
   double max_displacement_sq = 0.0;
-#pragma omp parallel for schedule(dynamic, 256) reduction(max : max_displacement_sq) if (n > parallel_threshold)
+#pragma omp parallel for schedule(dynamic, 256) reduction(max \
+                                                          : max_displacement_sq) if (n > parallel_threshold)
   for (std::int64_t i = 0; i < n; ++i) {
     const auto b = static_cast<std::size_t>(i);
     position_[b] += dt * velocity_[b];
