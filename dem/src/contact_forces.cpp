@@ -173,7 +173,7 @@ void Simulation::compute_forces_with() {
   for (int block = 0; block < blocks; ++block) {
     std::vector<WallContactSlot>& new_slots = block_wall_slots_[block];
     new_slots.clear();
-    const auto [range_begin, range_end] = thread_range(num_spheres(), blocks, block);
+    const auto [range_begin, range_end] = block_range(num_spheres(), blocks, block);
     for (std::size_t s = range_begin; s < range_end; ++s) {
       Vec3 f = sphere_force_[s], t = sphere_torque_[s];  // its own pairs' share (above)
       for (std::uint32_t q = reverse_start_[s]; q < reverse_start_[s + 1]; ++q) {

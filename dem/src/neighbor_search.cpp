@@ -153,7 +153,7 @@ void Simulation::build_pair_list() {
   // previous list by global id: here only its slot there is noted.
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1)
   for (int block = 0; block < blocks; ++block) {
-    const auto [begin, end] = thread_range(n, blocks, block);
+    const auto [begin, end] = block_range(n, blocks, block);
     auto& list_b = block_pairs_b_[block];
     auto& list_source = block_pairs_source_[block];
     list_b.clear();
@@ -210,7 +210,7 @@ void Simulation::build_pair_list() {
   // Each block writes its pairs at their place in the merged list.
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1)
   for (int block = 0; block < blocks; ++block) {
-    const auto [begin, end] = thread_range(n, blocks, block);
+    const auto [begin, end] = block_range(n, blocks, block);
     const auto& list_b = block_pairs_b_[block];
     const auto& list_source = block_pairs_source_[block];
     const std::size_t offset = pair_start_[begin];
@@ -338,7 +338,7 @@ void Simulation::build_wall_candidates() {
   // Blocks of spheres handed out as threads come free: the spheres at a wall cost the most.
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1)
   for (int block = 0; block < blocks; ++block) {
-    const auto [begin, end] = thread_range(n, blocks, block);
+    const auto [begin, end] = block_range(n, blocks, block);
     auto& list = block_candidates_[block];
     list.clear();
     for (std::size_t s = begin; s < end; ++s) {

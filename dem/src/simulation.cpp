@@ -157,8 +157,8 @@ GlobalId Simulation::add_body(int shape_index, const Vec3& position, const Quat&
     sphere_torque_.push_back(Vec3::Zero());
     sphere_position_at_build_.push_back(sphere_position_.back());
     wall_slot_count_.push_back(0);
+    wall_slot_start_.push_back(wall_slot_start_.back());  // no wall contact yet
   }
-  index_wall_slots();
   lists_valid_ = false;
   return id;
 }
