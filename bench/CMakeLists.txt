@@ -7,6 +7,11 @@
 add_executable(dem_throughput dem_throughput.cpp)
 target_link_libraries(dem_throughput PRIVATE silo_dem silo_geometry silo_warnings)
 
+# The machine's floors for a DEM step (memory bandwidth, one contact's arithmetic): what
+# results/bench/limit_estimate_*.md reads the throughput against.
+add_executable(dem_limits dem_limits.cpp)
+target_link_libraries(dem_limits PRIVATE silo_dem silo_warnings)
+
 # The shell model's half of the CalculiX side-by-side (bench/calculix/run-comparison); needs deal.II.
 if(NOT SILO_DEM_ONLY)
   add_executable(shell_peer_cases shell_peer_cases.cpp)
