@@ -2,11 +2,12 @@
 // particle-steps per second of bench/dem_throughput and bench/full-case are read
 // (results/bench/limit_estimate_*.md puts them together with the bytes and contacts of a step).
 //
-//   memory  STREAM-style copy (a = b) and triad (a = b + s c) over arrays far larger than the
-//           caches, for each thread count: the bandwidth that bounds the loops streaming the
-//           per-pair arrays (contact history, pair loads). Bytes are counted as the program
-//           reads and writes them (16 B per copy element, 24 B per triad element), without the
-//           read of each stored line that the cache does first, as STREAM counts them.
+//   memory  STREAM-style copy (a = b) and triad (a = b + s c) for each thread count, over arrays
+//           of about a settled bed's working set and over arrays far larger than the caches: the
+//           bandwidth that bounds the loops streaming the per-sphere and per-pair arrays. Bytes
+//           are counted as the program reads and writes them (16 B per copy element, 24 B per
+//           triad element), without the read of each stored line that the cache does first, as
+//           STREAM counts them.
 //   law     the Hertz-Mindlin law with its tangential history and the type A rolling torque, the
 //           library's own inline functions (silo/dem/contact/), on a set of contacts that stays
 //           in the L1 and L2 caches: the arithmetic floor of one contact, ns per contact, on one
@@ -174,16 +175,27 @@ int main(int argc, char** argv) {
       if (omp_get_num_procs() > 1) threads.push_back(omp_get_num_procs());
     }
 
-    // 3 arrays of 128 MiB each: far beyond any cache of this class of machine.
-    const std::size_t n = quick ? (std::size_t{1} << 20) : (std::size_t{1} << 24);
+    // Two sizes: 3 arrays of 8 MiB, about the working set of a 20,000-sphere bed (its per-sphere
+    // and per-pair arrays, 20-25 MB), which a large last-level cache may hold; and 3 of 128 MiB,
+    // far beyond any cache of this class of machine (main memory).
+    const std::vector<std::size_t> sizes =
+        quick ? std::vector<std::size_t>{std::size_t{1} << 16, std::size_t{1} << 20}
+              : std::vector<std::size_t>{std::size_t{1} << 20, std::size_t{1} << 24};
     const int repeats = quick ? 2 : 10;
-    std::printf("memory bandwidth, %zu doubles per array (%.0f MiB each), best of %d passes\n", n,
-                static_cast<double>(n) * 8.0 / (1 << 20), repeats);
-    std::printf("%8s %14s %14s\n", "threads", "copy GB/s", "triad GB/s");
-    std::vector<Bandwidth> bw;
-    for (int t : threads) {
-      bw.push_back(measure_bandwidth(n, t, repeats));
-      std::printf("%8d %14.2f %14.2f\n", t, bw.back().copy_GB_s, bw.back().triad_GB_s);
+    std::printf("memory bandwidth, best of %d passes\n", repeats);
+    std::printf("%12s %8s %14s %14s\n", "MiB/array", "threads", "copy GB/s", "triad GB/s");
+    struct Row {
+      std::size_t n;
+      int threads;
+      Bandwidth bw;
+    };
+    std::vector<Row> rows;
+    for (std::size_t n : sizes) {
+      for (int t : threads) {
+        rows.push_back({n, t, measure_bandwidth(n, t, repeats)});
+        std::printf("%12.1f %8d %14.2f %14.2f\n", static_cast<double>(n) * 8.0 / (1 << 20), t,
+                    rows.back().bw.copy_GB_s, rows.back().bw.triad_GB_s);
+      }
     }
     // 2,048 contacts: 2048 x (kinematics 128 B + history 48 B) = 352 KiB, in L2.
     const std::size_t contacts = 2048;
@@ -193,9 +205,9 @@ int main(int argc, char** argv) {
         "\ncontact law (Hertz-Mindlin with history + type A rolling), %zu contacts in cache, %d sweeps, 1 "
         "thread\n  %.2f ns per contact, %.0f %% of them sliding\n",
         contacts, sweeps, law.ns_per_contact, 100.0 * law.sliding_fraction);
-    for (std::size_t i = 0; i < threads.size(); ++i) {
-      std::printf("result: measure=memory threads=%d copy_GB_s=%.3f triad_GB_s=%.3f array_doubles=%zu\n",
-                  threads[i], bw[i].copy_GB_s, bw[i].triad_GB_s, n);
+    for (const Row& row : rows) {
+      std::printf("result: measure=memory threads=%d array_doubles=%zu copy_GB_s=%.3f triad_GB_s=%.3f\n",
+                  row.threads, row.n, row.bw.copy_GB_s, row.bw.triad_GB_s);
     }
     std::printf(
         "result: measure=law threads=1 ns_per_contact=%.3f sliding_fraction=%.3f contacts=%zu sweeps=%d\n",
