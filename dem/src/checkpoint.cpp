@@ -202,7 +202,7 @@ void Simulation::transfer_state(Self& self, Io& io) {
   io.array(self.pair_history_);
   io.array(self.pair_load_);
   io.array(self.reverse_start_);
-  io.array(self.reverse_pair_);
+  io.array(self.pair_reverse_slot_);
   io.array(self.pair_group_of_);
   io.array(self.pair_group_start_);
   io.array(self.pair_group_members_);

@@ -105,7 +105,7 @@ void Simulation::compute_forces_with() {
       const double reach = ra + rb;
       const double dist_sq = d.squaredNorm();
       if (dist_sq >= reach * reach) {
-        PairLoad& load = pair_load_[p];
+        PairLoad& load = pair_load_[pair_reverse_slot_[p]];
         load.force.setZero();
         load.torque_b.setZero();
         pair_history_[p] = ContactHistory{};
@@ -138,7 +138,7 @@ void Simulation::compute_forces_with() {
       const ContactResult r = Normal::force(k, coeff, history, dt, normal_stiffness);
       const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, r.normal_force_N, normal_stiffness,
                                            history, dt, rolling_damping);
-      PairLoad& load = pair_load_[p];
+      PairLoad& load = pair_load_[pair_reverse_slot_[p]];
       load.force = r.force;
       load.torque_b = arm_b.cross(-r.force) - rolling;
       f_a += r.force;
@@ -175,12 +175,15 @@ void Simulation::compute_forces_with() {
     new_slots.clear();
     const auto [range_begin, range_end] = block_range(num_spheres(), blocks, block);
     for (std::size_t s = range_begin; s < range_end; ++s) {
-      Vec3 f = sphere_force_[s], t = sphere_torque_[s];  // its own pairs' share (above)
+      // Its own pairs' share (above), then its partners' in reverse-index order: one run of
+      // pair_load_. Summed in locals first, which stay in registers (f and t are captured by the
+      // wall-contact lambda below, which keeps them in memory).
+      Vec3 f_pairs = sphere_force_[s], t_pairs = sphere_torque_[s];
       for (std::uint32_t q = reverse_start_[s]; q < reverse_start_[s + 1]; ++q) {
-        const std::uint32_t p = reverse_pair_[q];
-        f -= pair_load_[p].force;
-        t += pair_load_[p].torque_b;
+        f_pairs -= pair_load_[q].force;
+        t_pairs += pair_load_[q].torque_b;
       }
+      Vec3 f = f_pairs, t = t_pairs;
 
       const Vec3 x = sphere_position_[s];
       const double r = sphere_radius_[s];

@@ -225,14 +225,14 @@ void Simulation::build_pair_list() {
     }
   }
 
-  // Reverse index (the pairs in which a sphere is b, in pair order): a counting sort by b.
+  // Reverse index (the pairs in which a sphere is b, in pair order): a counting sort by b, which
+  // gives each pair its slot in pair_load_.
   reverse_start_.assign(n + 1, 0);
   for (std::size_t p = 0; p < total; ++p) ++reverse_start_[pair_b_[p] + 1];
   std::partial_sum(reverse_start_.begin(), reverse_start_.end(), reverse_start_.begin());
-  reverse_pair_.resize(total);
+  pair_reverse_slot_.resize(total);
   reverse_fill_.assign(reverse_start_.begin(), reverse_start_.end() - 1);
-  for (std::size_t p = 0; p < total; ++p)
-    reverse_pair_[reverse_fill_[pair_b_[p]]++] = static_cast<std::uint32_t>(p);
+  for (std::size_t p = 0; p < total; ++p) pair_reverse_slot_[p] = reverse_fill_[pair_b_[p]]++;
 
   stats_.pairs = total;
   if (has_clumps_) build_pair_groups();

@@ -166,7 +166,8 @@ public:
   template <typename Visitor>
   void for_each_contact(Visitor&& visit) const {
     for (std::size_t p = 0; p < pair_a_.size(); ++p) {
-      if (pair_load_[p].force.squaredNorm() > 0.0) visit(pair_a_[p], pair_b_[p], pair_load_[p].force);
+      const PairLoad& load = pair_load_[pair_reverse_slot_[p]];
+      if (load.force.squaredNorm() > 0.0) visit(pair_a_[p], pair_b_[p], load.force);
     }
   }
 
@@ -288,13 +289,17 @@ private:
   std::vector<std::uint32_t> pair_b_;
   std::vector<std::uint32_t> pair_a_;
   std::vector<ContactHistory> pair_history_;
-  // This step's force of each pair on sphere a and its torque on sphere b, side by side: the gather
-  // of b reads them together, from scattered places (a's share is summed in the pair loop).
+  // This step's force of each pair on sphere a and its torque on sphere b, side by side, stored in
+  // the order of the reverse index (by b, then pair order): the pair loop scatters its writes, and
+  // the gather of each sphere b reads its loads as one run (a's share is summed in the pair loop).
+  // Read in pair order, the gather stalled on a cache miss per pair (perf of the settled bed: half
+  // of the gather loop's time).
   struct PairLoad {
     Vec3 force, torque_b;
   };
   std::vector<PairLoad> pair_load_;
-  std::vector<std::uint32_t> reverse_start_, reverse_pair_;  // pairs in which a sphere is b
+  std::vector<std::uint32_t> reverse_start_;      // num_spheres + 1: the pairs in which a sphere is b
+  std::vector<std::uint32_t> pair_reverse_slot_;  // per pair: its place in that order, in pair_load_
   // Clumps only: the pairs between the same two bodies (CSR over groups), and this step's normal
   // of each touching pair (zero when apart), to share the damping among parallel contacts.
   std::vector<std::uint32_t> pair_group_of_, pair_group_start_, pair_group_members_;
