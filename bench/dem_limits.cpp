@@ -109,30 +109,42 @@ LawCost measure_law(std::size_t n, int sweeps) {
     k.effective_mass_kg = 0.5 * mass;
     k.rolling_inertia_kg_m2 = 0.5 * 1.4 * mass * radius * radius;
   }
+  // The springs of the slow contacts grow by v_t dt every sweep; they are reset every 50 sweeps
+  // (untimed), before they reach the cap, so that the mix of sticking and sliding stays the one set
+  // above instead of every contact ending on the cap.
+  constexpr int block = 50;
+  const std::vector<dem::ContactHistory> fresh = history;
   Vec3 sum = Vec3::Zero();
-  double sliding = 0.0;
-  const double t0 = now_s();
-  for (int sweep = 0; sweep < sweeps; ++sweep) {
+  double elapsed = 0.0, sliding = 0.0;
+  int blocks = 0;
+  for (int done = 0; done < sweeps; done += block, ++blocks) {
+    history = fresh;
+    const double t0 = now_s();
+    for (int sweep = 0; sweep < block; ++sweep) {
+      for (std::size_t i = 0; i < n; ++i) {
+        double normal_stiffness = 0.0;
+        const dem::ContactResult r =
+            dem::HertzMindlin::force(kin[i], coeff, history[i], dt, normal_stiffness);
+        const Vec3 rolling = dem::RollingConstantTorque::torque(
+            kin[i], coeff.rolling_friction, r.normal_force_N, normal_stiffness, history[i], dt, 0.0);
+        sum += r.force + rolling;
+      }
+    }
+    elapsed += now_s() - t0;
+    // Which contacts sit on the cap at the end of the block (the spring then holds exactly the
+    // capped force).
     for (std::size_t i = 0; i < n; ++i) {
       double normal_stiffness = 0.0;
-      const dem::ContactResult r = dem::HertzMindlin::force(kin[i], coeff, history[i], dt, normal_stiffness);
-      const Vec3 rolling = dem::RollingConstantTorque::torque(
-          kin[i], coeff.rolling_friction, r.normal_force_N, normal_stiffness, history[i], dt, 0.0);
-      sum += r.force + rolling;
+      dem::ContactHistory h = history[i];
+      const dem::ContactResult r = dem::HertzMindlin::force(kin[i], coeff, h, dt, normal_stiffness);
+      const double tangential = (r.force - r.normal_force_N * kin[i].normal).norm();
+      if (tangential >= coeff.friction * r.normal_force_N * (1.0 - 1e-9)) sliding += 1.0;
     }
   }
-  const double elapsed = now_s() - t0;
-  // Which contacts ended on the cap (the spring then holds exactly the capped force).
-  for (std::size_t i = 0; i < n; ++i) {
-    double normal_stiffness = 0.0;
-    dem::ContactHistory h = history[i];
-    const dem::ContactResult r = dem::HertzMindlin::force(kin[i], coeff, h, dt, normal_stiffness);
-    const double tangential = (r.force - r.normal_force_N * kin[i].normal).norm();
-    if (tangential >= coeff.friction * r.normal_force_N * (1.0 - 1e-9)) sliding += 1.0;
-  }
+  const double swept = static_cast<double>(blocks) * block;
   volatile double sink = sum.x() + sum.y() + sum.z();
   (void)sink;
-  return {elapsed / (static_cast<double>(n) * sweeps) * 1e9, sliding / static_cast<double>(n)};
+  return {elapsed / (static_cast<double>(n) * swept) * 1e9, sliding / (static_cast<double>(n) * blocks)};
 }
 
 void usage() {
