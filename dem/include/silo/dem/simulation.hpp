@@ -293,7 +293,8 @@ private:
   // the order of the reverse index (by b, then pair order): the pair loop scatters its writes, and
   // the gather of each sphere b reads its loads as one run (a's share is summed in the pair loop).
   // Read in pair order, the gather stalled on a cache miss per pair (perf of the settled bed: half
-  // of the gather loop's time).
+  // of the gather loop's time); in this order the bed steps about 6 % faster on one thread
+  // (results/bench/limit_estimate_2026-12-17.md).
   struct PairLoad {
     Vec3 force, torque_b;
   };
