@@ -413,14 +413,8 @@ void Simulation::compute_forces_with() {
       sphere_torque_[s] = t;
     }
   }
-  {
-    std::size_t total = 0;
-    for (const auto& buffer : block_wall_slots_) total += buffer.size();
-    wall_slots_.resize(total);
-    auto out = wall_slots_.begin();
-    for (const auto& buffer : block_wall_slots_) out = std::copy(buffer.begin(), buffer.end(), out);
-    index_wall_slots();
-  }
+  join_blocks(block_wall_slots_, wall_slots_);
+  index_wall_slots();
   stats_.wall_contacts = wall_contacts;
   stats_.dropped_wall_contacts += dropped;
 

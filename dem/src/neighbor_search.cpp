@@ -363,9 +363,7 @@ void Simulation::build_wall_candidates() {
     }
   }
   std::partial_sum(candidate_start_.begin(), candidate_start_.end(), candidate_start_.begin());
-  candidate_element_.reserve(candidate_start_.back());
-  for (const auto& list : block_candidates_)
-    candidate_element_.insert(candidate_element_.end(), list.begin(), list.end());
+  join_blocks(block_candidates_, candidate_element_);
   stats_.wall_candidates = candidate_element_.size();
 }
 

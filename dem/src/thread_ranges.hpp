@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <utility>
+#include <vector>
 
 namespace silo::dem {
 
@@ -23,6 +24,17 @@ inline int work_blocks(std::size_t n, int threads) {
   if (threads <= 1) return 1;
   return static_cast<int>(
       std::max<std::size_t>(1, std::min<std::size_t>(n / 256, 16 * static_cast<std::size_t>(threads))));
+}
+
+/// The blocks' buffers joined in block order into `out`, replacing what it held: their items in
+/// item order, whichever thread filled which block.
+template <typename T>
+void join_blocks(const std::vector<std::vector<T>>& buffers, std::vector<T>& out) {
+  std::size_t total = 0;
+  for (const auto& buffer : buffers) total += buffer.size();
+  out.resize(total);
+  auto next = out.begin();
+  for (const auto& buffer : buffers) next = std::copy(buffer.begin(), buffer.end(), next);
 }
 
 }  // namespace silo::dem
