@@ -587,7 +587,16 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   // meshed, no bean yet in a fresh run) to its peak, over the most beans present at once.
   const double resident_at_start_B = process_memory_B("VmRSS");
   std::size_t most_bodies = 0, most_spheres = 0;
-  observers.after_step = [&](const dem::Simulation& s, dem::DischargePhase) {
+  // The resident set at the first step of the discharge: the whole charge in, at rest, before
+  // the discharge's series grow (the peak also holds every series recorded in memory until the
+  // end, which is not the engine's per-bean footprint).
+  double resident_at_open_B = -1.0;
+  std::size_t bodies_at_open = 0;
+  observers.after_step = [&](const dem::Simulation& s, dem::DischargePhase phase) {
+    if (phase == dem::DischargePhase::discharge && resident_at_open_B < 0.0) {
+      resident_at_open_B = process_memory_B("VmRSS");
+      bodies_at_open = s.num_bodies();
+    }
     body_steps += static_cast<double>(s.num_bodies());
     most_bodies = std::max(most_bodies, s.num_bodies());
     most_spheres = std::max(most_spheres, s.num_spheres());
@@ -815,6 +824,14 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     memory["per_particle_B"] =
         known ? nlohmann::json((peak_B - resident_at_start_B) / static_cast<double>(most_bodies))
               : nlohmann::json();
+    memory["resident_at_open_B"] =
+        resident_at_open_B > 0.0 ? nlohmann::json(resident_at_open_B) : nlohmann::json();
+    memory["bodies_at_open"] = bodies_at_open;
+    const bool known_at_open = resident_at_open_B > 0.0 && resident_at_start_B > 0.0 && bodies_at_open > 0;
+    memory["per_particle_at_open_B"] =
+        known_at_open
+            ? nlohmann::json((resident_at_open_B - resident_at_start_B) / static_cast<double>(bodies_at_open))
+            : nlohmann::json();
     memory["note"] =
         std::string("peak resident set (VmHWM) less the resident set before the first step of ") +
         (resume ? "this run segment (resumed: the state was already loaded, so the growth is a lower bound)"
