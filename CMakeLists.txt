@@ -55,6 +55,7 @@ add_subdirectory(dem)      # silo_dem: particles, contacts, walls, integration (
 add_subdirectory(meshes)   # silo_geometry: the one silo geometry description and its wall mesh
 if(NOT SILO_DEM_ONLY)
   add_subdirectory(fem)    # silo_fem: the shell model of the wall (deal.II)
+  add_subdirectory(coupling)  # silo_coupling: DEM wall loads onto the shell, load cases, verdict
   add_subdirectory(app)    # silo_app + the `silo` executable (parameters, output, CLI)
 endif()
 if(SILO_BUILD_BENCH)

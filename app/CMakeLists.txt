@@ -2,10 +2,13 @@
 
 # The quick preset of the study's 12 % / 40 mm condition is compiled into the binary so that
 # `silo dem` and `silo fem` run without any file.
+# `silo run --full` runs the same condition with the study's whole 7 kg charge, also compiled in.
 set(SILO_DEFAULT_CASE ${PROJECT_SOURCE_DIR}/cases/paper/soy12_d40_quick.prm)
+set(SILO_FULL_CASE ${PROJECT_SOURCE_DIR}/cases/paper/soy12_d40.prm)
 file(READ ${SILO_DEFAULT_CASE} SILO_DEFAULT_CASE_TEXT)
+file(READ ${SILO_FULL_CASE} SILO_FULL_CASE_TEXT)
 configure_file(src/embedded_default_case.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_case.cpp @ONLY)
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SILO_DEFAULT_CASE})
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SILO_DEFAULT_CASE} ${SILO_FULL_CASE})
 
 # The git commit is read at every build (not only at configure time), so --version and the manifest
 # name the commit the binary was built from.
@@ -23,12 +26,15 @@ add_library(silo_app STATIC
   src/particle_vtk_writer.cpp
   src/dem_driver.cpp
   src/fem_driver.cpp
+  src/report.cpp
+  src/shell_outputs.cpp
+  src/wall_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_case.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/version.cpp)
 add_dependencies(silo_app silo_git_version)
 target_include_directories(silo_app PUBLIC include)
 target_link_libraries(silo_app
-  PUBLIC silo_dem silo_geometry silo_fem nlohmann_json::nlohmann_json
+  PUBLIC silo_dem silo_geometry silo_fem silo_coupling nlohmann_json::nlohmann_json
   PRIVATE silo_dealii VTK::CommonCore VTK::CommonDataModel VTK::IOXML silo_warnings)
 vtk_module_autoinit(TARGETS silo_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 

@@ -13,6 +13,8 @@ packages=(
   libcli11-dev        # the silo command line
   nlohmann-json3-dev  # manifest.json and summaries
   clang-format        # the format check of scripts/test.sh
+  gnuplot-nox         # the SVG plots of the load-case report (silo run, silo check)
+  chromium            # the report test renders the page headless
   python3             # the bench scripts that tabulate runs, and their test
 )
 

@@ -1,8 +1,10 @@
 #include "silo/app/fem_driver.hpp"
 
+#include "silo/app/atomic_file.hpp"
 #include "silo/app/dem_driver.hpp"
 #include "silo/app/manifest.hpp"
 #include "silo/app/output_directory.hpp"
+#include "silo/app/shell_outputs.hpp"
 #include "silo/fem/silo_shell_model.hpp"
 
 #include <deal.II/base/mpi.h>
@@ -43,45 +45,14 @@ fem::SiloLoadCase load_case_from(const std::string& load, const CaseParameters& 
   }
   if (load == "en1991-filling" || load == "en1991-discharge") {
     const SiloLoadParameters& s = params.silo_loads;
-    c.bulk_solid =
+    return en1991_load_case(
+        params,
         fem::loads::BulkSolid{s.bulk_unit_weight_N_m3, s.lateral_pressure_ratio, s.wall_friction_barrel,
-                              s.wall_friction_hopper, s.internal_friction_angle_deg};
-    c.solid_options.load_case =
-        load == "en1991-filling" ? fem::loads::LoadCase::filling : fem::loads::LoadCase::discharge;
-    c.solid_options.C_h = s.discharge_factor_C_h;
-    c.solid_options.C_w = s.discharge_factor_C_w;
-    c.solid_options.C_b = s.bottom_load_factor_C_b;
-    // EN 1991-4 gives the shallow-hopper rule for a hopper that is not steep: use it (the summary
-    // names the class).
-    c.solid_options.allow_shallow_hopper = true;
-    return c;
+                              s.wall_friction_hopper, s.internal_friction_angle_deg},
+        load == "en1991-filling" ? fem::loads::LoadCase::filling : fem::loads::LoadCase::discharge, load);
   }
   throw InputError("--load", 0, "",
                    "'" + load + "' is not a load case (pressure:PA | en1991-filling | en1991-discharge)");
-}
-
-nlohmann::json vector_json(const dealii::Tensor<1, 3>& v) {
-  return nlohmann::json::array({v[0], v[1], v[2]});
-}
-
-nlohmann::json location_json(const geometry::WallLocation& at) {
-  return {{"region", at.region == geometry::WallRegion::barrel ? "barrel" : "hopper"},
-          {"z_m", at.z_m},
-          {"theta_deg", at.theta_deg}};
-}
-
-/// Writes through FILE.partial and a rename: a failed run never leaves a truncated FILE.
-template <typename Write>
-void write_atomically(const std::filesystem::path& file, Write write) {
-  const std::filesystem::path partial = file.string() + ".partial";
-  {
-    std::ofstream out(partial);
-    if (!out) throw std::runtime_error("cannot write " + partial.string());
-    out << std::setprecision(std::numeric_limits<double>::max_digits10);
-    write(out);
-    if (!out) throw std::runtime_error("error writing " + partial.string());
-  }
-  std::filesystem::rename(partial, file);
 }
 
 }  // namespace
@@ -91,18 +62,7 @@ int run_fem_case(const CaseParameters& params, const FemRunOptions& options) {
   const bool root = dealii::Utilities::MPI::this_mpi_process(comm) == 0;
   const fem::SiloLoadCase load = load_case_from(options.load, params);
 
-  fem::SiloShellSettings settings;
-  settings.geometry = silo_geometry(params);
-  settings.material = {params.wall_material.youngs_modulus_Pa, params.wall_material.poisson_ratio,
-                       params.wall_material.density_kg_m3};
-  settings.shell.degree = params.shell_model.degree;
-  settings.resolution.circumferential_cells = params.shell_model.circumferential_cells;
-  settings.resolution.barrel_meridional_cells = params.shell_model.barrel_meridional_cells;
-  settings.resolution.hopper_meridional_cells = params.shell_model.hopper_meridional_cells;
-  settings.resolution.global_refinements = params.shell_model.global_refinements;
-  settings.support = fem::silo_support_from_string(params.shell_model.support);
-  settings.self_weight = params.shell_model.self_weight;
-  settings.gravity_m_s2 = params.integration.gravity_m_s2;
+  const fem::SiloShellSettings settings = shell_settings(params);
   if (load.bulk_solid) {
     fem::loads::validate(*load.bulk_solid);
     fem::loads::validate(load.solid_options);
@@ -165,27 +125,8 @@ int run_fem_case(const CaseParameters& params, const FemRunOptions& options) {
       "inner wall";
   write_atomically(fem_dir / "summary.json", [&](std::ostream& o) { o << s.dump(2) << "\n"; });
 
-  write_atomically(fem_dir / "meridian.csv", [&](std::ostream& o) {
-    o << "# silo fem meridian theta = 0, load case " << options.load
-      << "; z_m, r_m of the midsurface point;\n"
-      << "# N [N/m], M [N m/m = N], stresses [Pa] in the meridional / hoop frame; u_normal_m along the "
-         "outward normal\n";
-    o << "z_m,r_m,region,N_meridional_N_m,N_hoop_N_m,M_meridional_N,sigma_hoop_mid_Pa,sigma_vm_inner_Pa,"
-         "sigma_vm_outer_Pa,u_normal_m,M_hoop_N,sigma_meridional_inner_Pa,sigma_meridional_outer_Pa,"
-         "sigma_hoop_inner_Pa,sigma_hoop_outer_Pa,z_inner_m\n";
-    for (const fem::WallPointResult& w : meridian)
-      o << w.midsurface_point[2] << "," << w.radius_m << ","
-        << (w.location.region == geometry::WallRegion::barrel ? "barrel" : "hopper") << ","
-        << w.N_meridional_N_m << "," << w.N_hoop_N_m << "," << w.M_meridional_N << "," << w.sigma_hoop_mid_Pa
-        << "," << w.sigma_vm_inner_Pa << "," << w.sigma_vm_outer_Pa << "," << w.u_normal_m << ","
-        << w.M_hoop_N << "," << w.sigma_meridional_inner_Pa << "," << w.sigma_meridional_outer_Pa << ","
-        << w.sigma_hoop_inner_Pa << "," << w.sigma_hoop_outer_Pa << "," << w.location.z_m << "\n";
-  });
-  write_atomically(fem_dir / "shell.pvd", [&](std::ostream& o) {
-    o << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n  <Collection>\n"
-      << "    <DataSet timestep=\"0\" group=\"\" part=\"0\" file=\"shell.vtu\"/>\n  "
-         "</Collection>\n</VTKFile>\n";
-  });
+  write_meridian_csv(fem_dir / "meridian.csv", meridian, options.load);
+  write_pvd(fem_dir / "shell.pvd", {{options.load, "shell.vtu"}});
 
   nlohmann::json outputs = {"fem/summary.json", "fem/meridian.csv", "fem/shell.vtu", "fem/shell.pvd"};
   manifest.set("outputs", outputs);

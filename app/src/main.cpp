@@ -5,10 +5,14 @@
 #include "silo/app/output_directory.hpp"
 #include "silo/app/parameters.hpp"
 #include "silo/app/version.hpp"
+#include "silo/app/wall_check.hpp"
+#include "silo/coupling/dem_output.hpp"
+#include "silo/coupling/wall_load_transfer.hpp"
 
 #include <deal.II/base/mpi.h>
 #include <CLI/CLI.hpp>
 
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -66,6 +70,40 @@ int main(int argc, char** argv) {
       ->required();
   fem_cmd->add_flag("--force", fem_force, "Write into a non-empty output folder");
 
+  auto* run_cmd = app.add_subcommand(
+      "run", "The main job: the DEM discharge, then the wall check of its loads, the verdict and the report");
+  std::string run_case;
+  std::string run_out;
+  bool run_force = false;
+  bool run_full = false;
+  run_cmd->add_option("case", run_case, "Case deck (.prm); the embedded quick preset if omitted")
+      ->check(CLI::ExistingFile);
+  run_cmd->add_option("--out,-o", run_out, "Output folder (created; must be empty unless --force)")
+      ->required();
+  run_cmd->add_flag("--force", run_force, "Write into a non-empty output folder");
+  run_cmd
+      ->add_flag(
+          "--full", run_full,
+          "The embedded case with the study's whole 7 kg charge (cases/paper/soy12_d40.prm) instead of "
+          "the quick preset")
+      ->excludes("case");
+
+  auto* check_cmd = app.add_subcommand(
+      "check",
+      "The wall check of a finished `silo dem` run folder: load cases, shell model, verdict, report");
+  std::string check_dir;
+  std::string check_case;
+  bool check_force = false;
+  check_cmd->add_option("dir", check_dir, "The run folder (holds dem/ and manifest.json)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  check_cmd
+      ->add_option("--case", check_case,
+                   "Deck whose shell and wall-check entries to use instead of the run's recorded deck "
+                   "(its geometry must be the run's)")
+      ->check(CLI::ExistingFile);
+  check_cmd->add_flag("--force", check_force, "Replace the outputs of an earlier check");
+
   CLI11_PARSE(app, argc, argv);
 
   std::ostringstream command;
@@ -108,9 +146,54 @@ int main(int argc, char** argv) {
       options.load = fem_load;
       return silo::app::run_fem_case(params, options);
     }
+    if (run_cmd->parsed()) {
+      const silo::app::CaseParameters params =
+          !run_case.empty() ? silo::app::parse_case_file(run_case)
+          : run_full        ? silo::app::parse_case_text(silo::app::embedded_full_case_text(),
+                                                         silo::app::embedded_full_case_name())
+                            : silo::app::parse_case_text(silo::app::embedded_default_case_text(),
+                                                         silo::app::embedded_default_case_name());
+      silo::app::DemRunOptions dem;
+      dem.output_directory = run_out;
+      dem.force = run_force;
+      dem.command_line = command.str();
+      dem.case_file = run_case;
+      const int rc = silo::app::run_dem_case(params, dem);
+      if (rc != 0) return rc;
+      if (!std::filesystem::exists(std::filesystem::path(run_out) / "dem" / "summary.json")) {
+        std::cerr << "silo run: the DEM run stopped before its end; no wall check\n";
+        return 1;
+      }
+      // MPI (for PETSc and SLEPc) starts only now: the DEM's OpenMP threads run before it.
+      dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+      silo::app::WallCheckOptions check;
+      check.run_directory = run_out;
+      check.force = run_force;
+      check.command_line = command.str();
+      check.quick_preset = params.procedure.fill_count > 0;
+      return silo::app::run_wall_check(params, check);
+    }
+    if (check_cmd->parsed()) {
+      dealii::Utilities::MPI::MPI_InitFinalize mpi(argc, argv, 1);
+      silo::app::CaseParameters recorded = silo::app::parameters_of_run(check_dir);
+      silo::app::CaseParameters params =
+          check_case.empty() ? recorded : silo::app::parse_case_file(check_case);
+      silo::app::WallCheckOptions check;
+      check.run_directory = check_dir;
+      check.force = check_force;
+      check.command_line = command.str();
+      check.quick_preset = recorded.procedure.fill_count > 0;
+      return silo::app::run_wall_check(params, check);
+    }
     std::cout << app.help();
     return 0;
   } catch (const silo::app::InputError& e) {
+    std::cerr << "silo: error: " << e.what() << "\n";
+    return 2;
+  } catch (const silo::coupling::GeometryMismatchError& e) {
+    std::cerr << "silo: error: " << e.what() << "\n";
+    return 2;
+  } catch (const silo::coupling::DemOutputError& e) {
     std::cerr << "silo: error: " << e.what() << "\n";
     return 2;
   } catch (const silo::app::OutputDirectoryError& e) {

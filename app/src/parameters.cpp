@@ -606,6 +606,40 @@ void parse_parameters(const ParameterHandler& prm, SiloLoadParameters& p) {
   p.bottom_load_factor_C_b = prm.get_double(path, "Bottom load factor C_b");
 }
 
+void declare_parameters(Schema& s, const WallCheckParameters& d) {
+  s.enter("Wall check");
+  s.real("Allowable stress", d.allowable_stress_Pa, 0.0, 1e10, "Pa",
+         "Design stress the wall's von Mises and largest tensile principal stress are checked against, in "
+         "Pa (default: the long-term design stress of PMMA, 5 MPa).");
+  s.real("Deflection limit", d.deflection_limit_m, 0.0, 1.0, "m", "Largest wall deflection allowed, in m.");
+  s.real("Required LBA factor", d.required_lba_factor, 0.0, 1e6, "-",
+         "Smallest acceptable linear buckling load factor (the knock-down of a real, imperfect shell of "
+         "R/t = 25 in axial compression is about 0.76 by NASA SP-8007, so 2 leaves a margin of 1.5).");
+  s.selection("Buckling analysis", d.buckling_analysis ? "true" : "false", "true|false",
+              "Compute the linear buckling (LBA) load factor of every load case (SLEPc).");
+  s.real("Envelope window", d.envelope_window_s, 0.0, 1e3, "s",
+         "Length of the averaging window of the discharge-peak envelope, in s (a whole number of "
+         "Output/Wall load windows is best; the spans are built from them).");
+  s.real("Geometry tolerance", d.geometry_tolerance_m, 0.0, 1.0, "m",
+         "Largest distance, in m, of a DEM wall triangle's centroid from the shell's inner face before the "
+         "two are refused as different silos.");
+  s.selection("Mesh sensitivity", d.mesh_sensitivity ? "true" : "false", "true|false",
+              "Solve the governing load case again on a once-refined shell mesh and report the change of "
+              "its peak stress.");
+  s.leave();
+}
+
+void parse_parameters(const ParameterHandler& prm, WallCheckParameters& p) {
+  const std::vector<std::string> path{"Wall check"};
+  p.allowable_stress_Pa = prm.get_double(path, "Allowable stress");
+  p.deflection_limit_m = prm.get_double(path, "Deflection limit");
+  p.required_lba_factor = prm.get_double(path, "Required LBA factor");
+  p.buckling_analysis = prm.get(path, "Buckling analysis") == "true";
+  p.envelope_window_s = prm.get_double(path, "Envelope window");
+  p.geometry_tolerance_m = prm.get_double(path, "Geometry tolerance");
+  p.mesh_sensitivity = prm.get(path, "Mesh sensitivity") == "true";
+}
+
 void declare_all(Schema& s) {
   const CaseParameters d;
   declare_parameters(s, d.run);
@@ -620,6 +654,7 @@ void declare_all(Schema& s) {
   declare_parameters(s, d.output);
   declare_parameters(s, d.shell_model);
   declare_parameters(s, d.silo_loads);
+  declare_parameters(s, d.wall_check);
 }
 
 void parse_all(const ParameterHandler& prm, CaseParameters& c) {
@@ -635,6 +670,7 @@ void parse_all(const ParameterHandler& prm, CaseParameters& c) {
   parse_parameters(prm, c.output);
   parse_parameters(prm, c.shell_model);
   parse_parameters(prm, c.silo_loads);
+  parse_parameters(prm, c.wall_check);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1028,6 +1064,12 @@ void check_case(const Checker& c, const CaseParameters& p, const std::filesystem
   // Silo loads
   for (const char* key : {"Silo loads/Bulk unit weight", "Silo loads/Lateral pressure ratio",
                           "Silo loads/Wall friction barrel", "Silo loads/Wall friction hopper"})
+    c.positive(key);
+
+  // Wall check
+  for (const char* key :
+       {"Wall check/Allowable stress", "Wall check/Deflection limit", "Wall check/Required LBA factor",
+        "Wall check/Envelope window", "Wall check/Geometry tolerance"})
     c.positive(key);
 }
 

@@ -238,6 +238,56 @@ unsigned int ReissnerMindlinShell::constrain_lines_with_manifold(dealii::types::
       components, constraints_);
 }
 
+unsigned int ReissnerMindlinShell::constrain_circumferential_displacement(unsigned int id, bool boundary) {
+  // Every DoF's support point (every rank holds every cell of a shared triangulation).
+  std::vector<dealii::Point<3>> support(dof_handler_.n_dofs());
+  {
+    const dealii::Quadrature<2> points(fe_.get_unit_support_points());
+    dealii::FEValues<2, 3> fv(mapping_, fe_, points, dealii::update_quadrature_points);
+    std::vector<dealii::types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+    for (const auto& cell : dof_handler_.active_cell_iterators()) {
+      fv.reinit(cell);
+      cell->get_dof_indices(dofs);
+      for (unsigned int i = 0; i < dofs.size(); ++i) support[dofs[i]] = fv.quadrature_point(i);
+    }
+  }
+  unsigned int added = 0;
+  std::vector<dealii::types::global_dof_index> dofs(fe_.n_dofs_per_face());
+  for (const auto& cell : dof_handler_.active_cell_iterators())
+    for (const unsigned int f : cell->face_indices()) {
+      const auto face = cell->face(f);
+      const bool selected =
+          boundary ? face->at_boundary() && face->boundary_id() == id : face->manifold_id() == id;
+      if (!selected) continue;
+      face->get_dof_indices(dofs);
+      // Pair each node's u_x and u_y DoFs by their support point.
+      for (unsigned int i = 0; i < dofs.size(); ++i) {
+        if (fe_.face_system_to_component_index(i).first != 0) continue;
+        const dealii::types::global_dof_index ux = dofs[i];
+        dealii::types::global_dof_index uy = dealii::numbers::invalid_dof_index;
+        for (unsigned int j = 0; j < dofs.size(); ++j)
+          if (fe_.face_system_to_component_index(j).first == 1 &&
+              support[dofs[j]].distance(support[ux]) <= 1e-12 * (1.0 + support[ux].norm()))
+            uy = dofs[j];
+        if (uy == dealii::numbers::invalid_dof_index)
+          throw std::logic_error("no u_y DoF at a u_x DoF's node");
+        if (constraints_.is_constrained(ux) || constraints_.is_constrained(uy)) continue;
+        const double theta = std::atan2(support[ux][1], support[ux][0]);
+        const double c = std::cos(theta), s = std::sin(theta);
+        // -s u_x + c u_y = 0, solved for the component with the larger coefficient.
+        if (std::abs(c) >= std::abs(s)) {
+          constraints_.add_line(uy);
+          constraints_.add_entry(uy, ux, s / c);
+        } else {
+          constraints_.add_line(ux);
+          constraints_.add_entry(ux, uy, c / s);
+        }
+        ++added;
+      }
+    }
+  return added;
+}
+
 void ReissnerMindlinShell::add_boundary_line_load(dealii::types::boundary_id id,
                                                   const dealii::Tensor<1, 3>& force_per_length) {
   const dealii::QGauss<1> quadrature(parameters_.degree + 1);
@@ -462,8 +512,18 @@ void ReissnerMindlinShell::compute_force_balance() {
       b.applied_moment_N_m[c - 3] += nodal_loads_[i];
     }
   }
+  // The supports act on the constrained DoFs and, through a linear constraint (u_s = a u_m, the
+  // circumferential ring support), also on its master DoFs: the condensed equation of a master
+  // holds only together with its slave's, so both carry part of the constraint's reaction.
+  std::vector<char> carries(whole.size(), 0);
   for (dealii::types::global_dof_index i = 0; i < whole.size(); ++i) {
     if (!constraints_.is_constrained(i)) continue;
+    carries[i] = 1;
+    if (const auto* entries = constraints_.get_constraint_entries(i))
+      for (const auto& entry : *entries) carries[entry.first] = 1;
+  }
+  for (dealii::types::global_dof_index i = 0; i < whole.size(); ++i) {
+    if (!carries[i]) continue;
     const unsigned int c = component_of[i];
     if (c < 3) {
       dealii::Tensor<1, 3> force;

@@ -79,29 +79,19 @@ SiloShellModel::SiloShellModel(const SiloShellSettings& settings, MPI_Comm commu
 void SiloShellModel::apply_supports() {
   ReissnerMindlinShell& shell = *shell_;
   shell.constraints().clear();
-  // The three point constraints that remove the rigid rotation about z and the horizontal
-  // translations left by a vertical ring support: u_y at theta = 0 and 180 deg and u_x at 90 deg, all
-  // tangential there, so they carry nothing under an axisymmetric load (reported, and tested). Two
-  // would leave the mode "translate by (w R, -w R) and turn by w" free.
-  const auto ring_points = [&](double z) {
-    const double r =
-        z >= midsurface_.crease_z_m - 1e-12 ? midsurface_.barrel_radius_m : midsurface_.hopper_radius_at(z);
-    const double d0 = shell.constrain_vertex(dealii::Point<3>(r, 0.0, z), component_mask({1}));
-    const double d1 = shell.constrain_vertex(dealii::Point<3>(0.0, r, z), component_mask({0}));
-    const double d2 = shell.constrain_vertex(dealii::Point<3>(-r, 0.0, z), component_mask({1}));
-    if (std::max({d0, d1, d2}) > 1e-9 * r)
-      throw std::logic_error(
-          "SiloShellModel: no mesh vertex at the support points (circumferential cells "
-          "must be a multiple of 4)");
-  };
+  // A ring support holds u_z and the circumferential displacement u . e_theta all along its ring,
+  // the radial one free: that removes every rigid motion, and the horizontal loads of a
+  // non-axisymmetric case (DEM wall loads, an envelope) go into the ring as shear along it rather
+  // than into single points (which would put a stress singularity at each). Under an axisymmetric
+  // load u . e_theta vanishes anyway, so the ring carries no horizontal force then (tested).
   switch (settings_.support) {
     case SiloSupport::ring_at_junction:
       shell.constrain_lines_with_manifold(shell_ids::crease_manifold, component_mask({2}));
-      ring_points(midsurface_.crease_z_m);
+      shell.constrain_circumferential_displacement(shell_ids::crease_manifold, false);
       break;
     case SiloSupport::top_rim_suspension:
       shell.constrain_boundary(shell_ids::top_rim, component_mask({2}));
-      ring_points(midsurface_.top_z_m);
+      shell.constrain_circumferential_displacement(shell_ids::top_rim, true);
       break;
     case SiloSupport::clamped_base_flange:
       shell.constrain_boundary(shell_ids::orifice_rim, component_mask({0, 1, 2, 3, 4, 5}));

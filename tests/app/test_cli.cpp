@@ -23,7 +23,8 @@ namespace {
 
 /// A small silo (100 mm barrel) with 80 beans: the whole procedure in a few seconds.
 fs::path write_tiny_case(const fs::path& dir, const std::string& extra = "",
-                         const std::string& orifice = "0.04") {
+                         const std::string& orifice = "0.04", const std::string& settled_energy_J = "1e-6",
+                         const std::string& rest_s = "0.02") {
   fs::create_directories(dir);
   const fs::path deck = dir / "tiny.prm";
   std::ofstream out(deck);
@@ -33,9 +34,9 @@ fs::path write_tiny_case(const fs::path& dir, const std::string& extra = "",
       << "\nend\n"
          "subsection Bean\n  set Diameter = 0.00788\n  set Density = 1200\n  set Young's modulus = 2.9329e9\n"
          "  set Poisson's ratio = 0.138\nend\n"
-         "subsection Procedure\n  set Fill count = 80\n  set Insertion rate = 4000\n  set Rest time = 0.02\n"
-         "  set Maximum settle time = 0.5\n  set Settled kinetic energy = 1e-6\n  set Maximum discharge time "
-         "= 3\nend\n"
+         "subsection Procedure\n  set Fill count = 80\n  set Insertion rate = 4000\n  set Rest time = "
+      << rest_s << "\n  set Maximum settle time = 0.5\n  set Settled kinetic energy = " << settled_energy_J
+      << "\n  set Maximum discharge time = 3\nend\n"
          "subsection Output\n  set Snapshot interval = 0.1\nend\n"
       << extra;
   return deck;
@@ -497,6 +498,143 @@ TEST_F(SiloCli, FemRejectsABadLoadAndWritesNothing) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("Shell model/Circumferential cells"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "c"));
+}
+
+// ---- silo run / silo check: the DEM's wall loads through the shell to a verdict -------------------
+
+/// The tiny silo with a coarse shell: the whole main job in seconds.
+/// Settled to a tenth of a micro-joule per bean and at rest for 0.06 s, so that the fill is static.
+fs::path write_tiny_coupled_case(const fs::path& dir) {
+  return write_tiny_case(dir,
+                         "subsection Shell model\n  set Degree = 2\n  set Circumferential cells = 8\n"
+                         "  set Barrel meridional cells = 4\n  set Hopper meridional cells = 2\nend\n"
+                         "subsection Wall check\n  set Envelope window = 0.1\nend\n"
+                         "subsection Output\n  set Wall load window = 0.02\nend\n",
+                         "0.04", "1e-7", "0.06");
+}
+
+TEST_F(SiloCli, RunGoesFromTheDischargeToAVerdictAndAReport) {
+  const fs::path deck = write_tiny_coupled_case(dir_);
+  const fs::path out = dir_ / "run";
+  const Result r = run("run " + deck.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("silo check: "), std::string::npos) << r.output;
+  const nlohmann::json s = nlohmann::json::parse(read(out / "summary.json"));
+  for (const char* key : {"dem", "verdict", "flow_pattern", "peak_pressure_sensor", "peak_pressure_z_m",
+                          "load_cases", "checks", "one_way_coupling", "en1991_solid"})
+    EXPECT_TRUE(s.contains(key)) << key;
+  EXPECT_TRUE(s["verdict"] == "SAFE" || s["verdict"] == "NOT SAFE") << s["verdict"];
+  EXPECT_TRUE(s["flow_pattern"] == "mass" || s["flow_pattern"] == "funnel") << s["flow_pattern"];
+  const std::string sensor = s["peak_pressure_sensor"].get<std::string>();
+  EXPECT_TRUE(sensor.size() == 1 && sensor[0] >= 'A' && sensor[0] <= 'E') << sensor;
+  EXPECT_EQ(s["dem"]["n_particles"], 80);
+  for (const char* name :
+       {"fill", "discharge-mean", "discharge-peak", "en1991-filling", "en1991-discharge"}) {
+    ASSERT_TRUE(s["load_cases"].contains(name)) << name;
+    const nlohmann::json& c = s["load_cases"][name];
+    for (const char* key :
+         {"max_von_mises_Pa", "max_principal_Pa", "max_deflection_m", "lba_factor", "utilization"})
+      EXPECT_TRUE(c[key].is_number()) << name << " " << key;
+    EXPECT_GT(c["max_von_mises_Pa"].get<double>(), 0.0) << name;
+    EXPECT_GT(c["lba_factor"].get<double>(), 0.0) << name;
+    for (const char* key : {"region", "z_m", "theta_deg"}) EXPECT_TRUE(c["governing_location"].contains(key));
+    EXPECT_TRUE(fs::exists(out / "wall" / (std::string(name) + ".vtu"))) << name;
+  }
+  // The DEM loads reach the shell whole, and the settled bed's weight is carried by the wall and the
+  // gate (the equilibrium of the static case).
+  const nlohmann::json& checks = s["checks"];
+  EXPECT_LT(checks["force_conservation_rel_error"].get<double>(), 1e-12);
+  EXPECT_LT(checks["moment_conservation_rel_error"].get<double>(), 1e-12);
+  EXPECT_LT(checks["vertical_equilibrium_rel_error"].get<double>(), 0.01) << checks.dump();
+  EXPECT_TRUE(checks["mesh_sensitivity_rel"].is_number());
+  // The shell's supports carry what the DEM loads (and the wall's weight) put on it.
+  const nlohmann::json& fill = s["load_cases"]["fill"];
+  for (int k = 0; k < 3; ++k)
+    EXPECT_NEAR(fill["total_applied_force_N"][k].get<double>() + fill["support_reaction_N"][k].get<double>(),
+                0.0, 1e-8 * std::abs(fill["total_applied_force_N"][2].get<double>()));
+  EXPECT_TRUE(fs::exists(out / "report" / "index.html"));
+  EXPECT_TRUE(fs::exists(out / "wall" / "shell.pvd"));
+  EXPECT_TRUE(fs::exists(out / "wall" / "pressure_profiles.csv"));
+  const nlohmann::json m = nlohmann::json::parse(read(out / "manifest.json"));
+  EXPECT_TRUE(m.contains("assessment")) << m.dump();
+
+  // A second check of the same folder is refused without --force, and allowed with it.
+  const auto before = fs::last_write_time(out / "summary.json");
+  const Result again = run("check " + out.string());
+  EXPECT_EQ(again.exit_code, 3) << again.output;
+  EXPECT_EQ(fs::last_write_time(out / "summary.json"), before);
+  const Result forced = run("check " + out.string() + " --force");
+  EXPECT_EQ(forced.exit_code, 0) << forced.output;
+}
+
+TEST_F(SiloCli, CheckRefusesAShellThatIsNotTheDemWallsSilo) {
+  const fs::path deck = write_tiny_coupled_case(dir_);
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(run("dem " + deck.string() + " --out " + out.string()).exit_code, 0);
+  // The same deck but a barrel 4 mm wider: its shell is another silo.
+  const fs::path other = dir_ / "other.prm";
+  {
+    std::string text = read(deck);
+    const std::string from = "Barrel inner diameter = 0.08\n";
+    ASSERT_NE(text.find(from), std::string::npos);
+    text.replace(text.find(from), from.size(), "Barrel inner diameter = 0.084\n");
+    std::ofstream(other) << text;
+  }
+  const Result r = run("check " + out.string() + " --case " + other.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("not the DEM wall's silo"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "report"));
+}
+
+// The report as a reader sees it: headless Chromium loads DIR/report/index.html from the disk
+// (no network), its DOM holds the verdict and every figure as inline SVG with drawn curves, and
+// the screenshot of the page is not blank.
+TEST_F(SiloCli, TheReportLoadsInAHeadlessBrowserAndShowsItsPlots) {
+  ASSERT_EQ(std::system("command -v chromium > /dev/null 2>&1"), 0)
+      << "chromium is not installed (scripts/install-deps.sh installs it)";
+  const fs::path deck = write_tiny_coupled_case(dir_);
+  const fs::path out = dir_ / "run";
+  const Result r = run("run " + deck.string() + " --out " + out.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const fs::path page = fs::absolute(out / "report" / "index.html");
+  ASSERT_TRUE(fs::exists(page));
+  const std::string html = read(page);
+  // Nothing to fetch: no remote source, link, style or font (the SVG namespaces are names, not loads).
+  for (const char* remote : {"src=\"http", "href=\"http", "url(http", "@import"})
+    EXPECT_EQ(html.find(remote), std::string::npos) << remote;
+
+  const fs::path dom = dir_ / "dom.html", shot = dir_ / "page.png", log = dir_ / "chromium.log";
+  // A private profile folder: chromium refuses to share one between processes.
+  const std::string browser =
+      "chromium --headless --no-sandbox --disable-gpu --no-first-run "
+      "--user-data-dir=" +
+      (dir_ / "profile").string() + " ";
+  ASSERT_EQ(std::system((browser + "--dump-dom file://" + page.string() + " > " + dom.string() + " 2> " +
+                         log.string())
+                            .c_str()),
+            0)
+      << read(log);
+  const std::string text = read(dom);
+  EXPECT_NE(text.find("id=\"verdict\""), std::string::npos);
+  EXPECT_TRUE(text.find(">SAFE<") != std::string::npos || text.find(">NOT SAFE<") != std::string::npos);
+  std::size_t figures = 0, drawn = 0;
+  for (std::size_t at = text.find("<figure"); at != std::string::npos; at = text.find("<figure", at + 1)) {
+    ++figures;
+    const std::size_t end = text.find("</figure>", at);
+    const std::string figure = text.substr(at, end - at);
+    if (figure.find("<svg") != std::string::npos && figure.find("<path") != std::string::npos) ++drawn;
+  }
+  EXPECT_GE(figures, 6u);
+  EXPECT_EQ(drawn, figures) << "a figure without a drawn SVG plot";
+  ASSERT_EQ(std::system((browser + "--window-size=1000,4000 --screenshot=" + shot.string() + " file://" +
+                         page.string() + " > " + log.string() + " 2>&1")
+                            .c_str()),
+            0)
+      << read(log);
+  ASSERT_TRUE(fs::exists(shot));
+  // A blank page of that size compresses to a few kB; one with the plots and tables to far more.
+  EXPECT_GT(fs::file_size(shot), 60000u);
 }
 
 }  // namespace

@@ -153,6 +153,16 @@ struct SiloLoadParameters {                 // subsection Silo loads (EN 1991-4 
   double bottom_load_factor_C_b = 1.0;      // Bottom load factor C_b
 };
 
+struct WallCheckParameters {           // subsection Wall check (silo run: the verdict)
+  double allowable_stress_Pa = 5e6;    // Allowable stress (long-term PMMA design stress)
+  double deflection_limit_m = 1e-3;    // Deflection limit
+  double required_lba_factor = 2.0;    // Required LBA factor
+  bool buckling_analysis = true;       // Buckling analysis (LBA of every load case)
+  double envelope_window_s = 0.5;      // Envelope window (discharge-peak averaging window)
+  double geometry_tolerance_m = 1e-3;  // Geometry tolerance (DEM wall to shell inner face)
+  bool mesh_sensitivity = true;        // Mesh sensitivity (the governing case on a refined mesh)
+};
+
 struct CaseParameters {
   std::string source;  ///< file the deck came from (or the embedded default's name)
   RunParameters run;
@@ -167,6 +177,7 @@ struct CaseParameters {
   OutputParameters output;
   ShellModelParameters shell_model;
   SiloLoadParameters silo_loads;
+  WallCheckParameters wall_check;
   nlohmann::json as_parsed;  ///< every entry as parsed, for manifest.json
 };
 

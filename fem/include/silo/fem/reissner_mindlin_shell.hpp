@@ -110,7 +110,8 @@ struct ShellLoads {
 /// Resultant forces of a solved case (each summed over the whole mesh, the same on every rank).
 struct ShellForceBalance {
   dealii::Tensor<1, 3> applied_force_N;              ///< distributed loads plus nodal loads
-  dealii::Tensor<1, 3> support_reaction_N;           ///< K u - f summed over the constrained DoFs
+  dealii::Tensor<1, 3> support_reaction_N;           ///< K u - f summed over the constrained DoFs and
+                                                     ///< the masters of their constraints
   dealii::Tensor<1, 3> applied_moment_N_m;           ///< about the origin
   dealii::Tensor<1, 3> support_reaction_moment_N_m;  ///< about the origin (nodal moments included)
 };
@@ -161,6 +162,13 @@ public:
   unsigned int constrain_lines_with_manifold(dealii::types::manifold_id id,
                                              const dealii::ComponentMask& components);
 
+  /// Constrains the displacement along the circumference about the z axis, u . e_theta = 0
+  /// (e_theta = (-sin theta, cos theta, 0)), at every node of the lines whose manifold id is `id`
+  /// (`boundary` false) or of the boundary faces with that id (`boundary` true), leaving the radial
+  /// and (unless constrained otherwise) the vertical component free: a ring support that takes
+  /// horizontal loads by shear along the ring, as a stand's seat does, instead of at single points.
+  /// Returns the number of nodes constrained.
+  unsigned int constrain_circumferential_displacement(unsigned int id, bool boundary);
   /// Nodal loads (size n_dofs after setup_dofs, the same on every rank) added to the right-hand side by
   /// assemble_system: force components on u DoFs [N], moments on theta DoFs [N m].
   dealii::Vector<double>& nodal_loads() { return nodal_loads_; }

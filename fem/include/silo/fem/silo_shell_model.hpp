@@ -28,8 +28,8 @@ namespace silo::fem {
 
 /// How the silo is held.
 enum class SiloSupport {
-  ring_at_junction,    ///< u_z = 0 on the crease ring (a ring beam under the transition); default
-  top_rim_suspension,  ///< u_z = 0 on the top rim (hung from the top)
+  ring_at_junction,    ///< u_z = u . e_theta = 0 on the crease ring (a seat under the transition); default
+  top_rim_suspension,  ///< u_z = u . e_theta = 0 on the top rim (hung from the top)
   clamped_base_flange  ///< all six components fixed on the orifice rim (a flange at the outlet)
 };
 
