@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Sets up, builds and runs the main job on its embedded default case (the quick preset of the
-# study's 12 % / 40 mm condition, cases/paper/soy12_d40_quick.prm). Prints where the outputs are.
+# study's 12 % / 40 mm condition, cases/paper/soy12_d40_quick.prm): the DEM discharge, then the
+# wall check of its loads (shell model, load cases, verdict, report). Prints where the outputs are.
+# Arguments go to `silo run` (e.g. --full for the study's whole 7 kg charge).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"
@@ -13,4 +15,4 @@ rm -f build.log
 
 # A new folder per run: earlier results are never overwritten.
 out="out/reference-$(date -u +%Y%m%dT%H%M%SZ)"
-build/bin/silo dem --out "$out"
+build/bin/silo run --out "$out" "$@"

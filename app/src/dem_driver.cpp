@@ -622,11 +622,10 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     std::cerr << "silo: t = " << s.time_s() << " s: " << dem::to_string(phase) << "\n";
     if (phase == dem::DischargePhase::settle) std::cerr << s.startup_report() << "\n";
     // The wall-load windows break at the rest and at the opening, so that the wall model's fill
-    // and discharge load cases are unions of whole windows; the fixed schedule starts again there.
-    if (phase == dem::DischargePhase::rest || phase == dem::DischargePhase::discharge) {
-      if (s.time_s() > window_start) flush_window(s);
-      next_window = s.time_s() + window;
-    }
+    // and discharge load cases are unions of whole windows; the fixed schedule goes on (its window
+    // ends stay on the sensors' sample times).
+    if ((phase == dem::DischargePhase::rest || phase == dem::DischargePhase::discharge) && s.time_s() > window_start)
+      flush_window(s);
     if (phase == dem::DischargePhase::rest) {
       rest_profile.emplace(s, model.silo_wall, band_edges);
       rest_start_impulse = total_wall_impulse(s);

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <sstream>
 
@@ -83,13 +84,37 @@ WallLoadTransfer::WallLoadTransfer(const fem::SiloShellModel& model, const std::
     if (elements[e].region != 0 && elements[e].region != 1) continue;
     const dealii::Point<3> foot = fibre_foot(geometry, elements[e].centroid_m);
     std::pair<dealii::DoFHandler<2, 3>::active_cell_iterator, dealii::Point<2>> found;
+    bool located = false;
     try {
       found = dealii::GridTools::find_active_cell_around_point(mapping, dof_handler, foot);
+      located = found.first.state() == dealii::IteratorState::valid;
     } catch (const std::exception&) {
-      throw GeometryMismatchError(
-          "the DEM wall element " + std::to_string(e) + " at " + describe(elements[e].centroid_m) +
-          " has no shell cell on its fibre: the shell mesh is not the DEM wall's silo");
+      located = false;
     }
+    if (!located) {
+      // deal.II searches the cells around the nearest vertex only; near the crease or a rim of a
+      // coarse mesh the point's cell can lie beyond them: search every cell for the one whose
+      // projection of the point lies closest to it.
+      double best = std::numeric_limits<double>::infinity();
+      for (const auto& cell : dof_handler.active_cell_iterators()) {
+        dealii::Point<2> unit;
+        try {
+          unit = dealii::GeometryInfo<2>::project_to_unit_cell(mapping.transform_real_to_unit_cell(cell, foot));
+        } catch (const std::exception&) {
+          continue;
+        }
+        const double distance = mapping.transform_unit_to_real_cell(cell, unit).distance(foot);
+        if (distance < best) {
+          best = distance;
+          found = {cell, unit};
+          located = true;
+        }
+      }
+    }
+    if (!located)
+      throw GeometryMismatchError("the DEM wall element " + std::to_string(e) + " at " +
+                                  describe(elements[e].centroid_m) +
+                                  " has no shell cell on its fibre: the shell mesh is not the DEM wall's silo");
     const unsigned int index = found.first->active_cell_index();
     by_cell[index].emplace_back(static_cast<std::uint32_t>(e),
                                 dealii::GeometryInfo<2>::project_to_unit_cell(found.second));

@@ -451,7 +451,7 @@ TEST(Template, ParsesBackToTheDefaults) {
   std::size_t entries = 0;
   for (const auto& subsection : parsed.as_parsed) entries += subsection.size();
   EXPECT_EQ(entries, set_lines);
-  EXPECT_EQ(parsed.as_parsed.size(), 12U);
+  EXPECT_EQ(parsed.as_parsed.size(), 13U);  // the thirteen subsections of README.md
 }
 
 TEST(AsParsed, RecordsEveryEntryAsWritten) {
