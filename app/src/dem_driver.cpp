@@ -624,7 +624,8 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     // The wall-load windows break at the rest and at the opening, so that the wall model's fill
     // and discharge load cases are unions of whole windows; the fixed schedule goes on (its window
     // ends stay on the sensors' sample times).
-    if ((phase == dem::DischargePhase::rest || phase == dem::DischargePhase::discharge) && s.time_s() > window_start)
+    if ((phase == dem::DischargePhase::rest || phase == dem::DischargePhase::discharge) &&
+        s.time_s() > window_start)
       flush_window(s);
     if (phase == dem::DischargePhase::rest) {
       rest_profile.emplace(s, model.silo_wall, band_edges);

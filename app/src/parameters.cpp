@@ -620,6 +620,10 @@ void declare_parameters(Schema& s, const WallCheckParameters& d) {
   s.real("Envelope window", d.envelope_window_s, 0.0, 1e3, "s",
          "Length of the averaging window of the discharge-peak envelope, in s (a whole number of "
          "Output/Wall load windows is best; the spans are built from them).");
+  s.real(
+      "Envelope patch size", d.envelope_patch_m, 0.0, 10.0, "m",
+      "Side of the wall patches, in m, over which the discharge-peak envelope picks its worst span (default: "
+      "the 38 mm side of the study's pressure sensors).");
   s.real("Geometry tolerance", d.geometry_tolerance_m, 0.0, 1.0, "m",
          "Largest distance, in m, of a DEM wall triangle's centroid from the shell's inner face before the "
          "two are refused as different silos.");
@@ -636,6 +640,7 @@ void parse_parameters(const ParameterHandler& prm, WallCheckParameters& p) {
   p.required_lba_factor = prm.get_double(path, "Required LBA factor");
   p.buckling_analysis = prm.get(path, "Buckling analysis") == "true";
   p.envelope_window_s = prm.get_double(path, "Envelope window");
+  p.envelope_patch_m = prm.get_double(path, "Envelope patch size");
   p.geometry_tolerance_m = prm.get_double(path, "Geometry tolerance");
   p.mesh_sensitivity = prm.get(path, "Mesh sensitivity") == "true";
 }
@@ -1069,7 +1074,7 @@ void check_case(const Checker& c, const CaseParameters& p, const std::filesystem
   // Wall check
   for (const char* key :
        {"Wall check/Allowable stress", "Wall check/Deflection limit", "Wall check/Required LBA factor",
-        "Wall check/Envelope window", "Wall check/Geometry tolerance"})
+        "Wall check/Envelope window", "Wall check/Envelope patch size", "Wall check/Geometry tolerance"})
     c.positive(key);
 }
 

@@ -393,8 +393,8 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
   check_row("DEM wall to shell", c["largest_triangle_distance_m"],
             "largest distance of a DEM triangle's centroid from the shell's inner face [m]");
   const nlohmann::json& one = s["one_way_coupling"];
-  h << "</table>\n<p>One-way coupling: the wall deflects at most "
-    << number(num(one, "largest_wall_deflection_m")) << " m, "
+  h << "</table>\n<p>One-way coupling (" << html_escape(str(one, "load_case"))
+    << "): the wall deflects at most " << number(num(one, "largest_wall_deflection_m")) << " m, "
     << number(num(one, "deflection_over_overlap"), 3) << " of a bean's estimated wall overlap ("
     << number(num(one, "estimated_bean_wall_overlap_m"), 3) << " m) and "
     << number(num(one, "deflection_over_diameter"), 3) << " of its diameter. "

@@ -62,11 +62,11 @@ std::vector<ProfileRow> dem_pressure_profile(const std::vector<coupling::WallEle
       k = std::min(n_h - 1, static_cast<unsigned int>(std::max(0.0, z) / z_t * n_h));
     else
       k = n_h + std::min(n_b - 1, static_cast<unsigned int>(std::max(0.0, z - z_t) / (top - z_t) * n_b));
-    // Down the meridian on the wall: the inward normal n turned by -90 deg in the meridional plane.
+    // Down the meridian on the wall: n x e_h (n the inward normal, e_h the hoop direction).
     dealii::Tensor<1, 3> e_h({-el.centroid_m[1], el.centroid_m[0], 0.0});
     if (e_h.norm() == 0.0) continue;
     e_h /= e_h.norm();
-    const dealii::Tensor<1, 3> down = dealii::cross_product_3d(e_h, el.normal);
+    const dealii::Tensor<1, 3> down = dealii::cross_product_3d(el.normal, e_h);
     rows[k].area_m2 += el.area_m2;
     rows[k].normal_Pa += -(force[e] * el.normal);
     rows[k].shear_down_Pa += force[e] * down;
@@ -221,8 +221,13 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
         "the mean over the whole discharge (the load cell never passed 20-80 % of a discharge: a jam?)";
   }
   dem_cases.push_back(coupling::centred_load_case(history, "discharge-mean", t20, t80, steady_note));
-  dem_cases.push_back(coupling::envelope_load_case(history, transfer.cell_of_element(), transfer.n_cells(),
-                                                   run.open_time_s, run.end_time_s, check.envelope_window_s));
+  unsigned int n_patches = 0;
+  const std::vector<int> patches =
+      coupling::wall_patches(history.elements(), geometry, check.envelope_patch_m, n_patches);
+  dem_cases.push_back(coupling::envelope_load_case(history, patches, n_patches, run.open_time_s,
+                                                   run.end_time_s, check.envelope_window_s));
+  dem_cases.back().description += " (" + std::to_string(n_patches) + " patches of about " +
+                                  fixed(check.envelope_patch_m * 1e3, 0) + " mm)";
 
   // The code loads of the same beans.
   const SiloLoadParameters& deck_solid = params.silo_loads;
@@ -372,13 +377,8 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
   const bool at_or_below_transition = means[peak].name == "A" || means[peak].name == "B";
   const std::string flow_pattern = at_or_below_transition ? "mass" : "funnel";
 
-  // One-way coupling: the wall's largest deflection against a bean's Hertz overlap on the wall
-  // under its share (pi d^2 / 4) of the largest band pressure of the fill.
-  double deflection = 0.0;
-  for (const CaseAssessment& a : results)
-    if (a.source == "DEM") deflection = std::max(deflection, a.shell.max_deflection_m.value);
-  double p_max = 0.0;
-  for (const ProfileRow& r : profiles.front()) p_max = std::max(p_max, r.normal_Pa);
+  // One-way coupling: each DEM case's largest wall deflection against a bean's Hertz overlap on the
+  // wall under its share (pi d^2 / 4) of that case's largest band pressure, and against its diameter.
   const double d = params.bean.shape == "clump"
                        ? std::cbrt(params.bean.length_m * params.bean.width_m * params.bean.thickness_m)
                        : params.bean.diameter_m;
@@ -389,8 +389,21 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
       1.0 / ((1.0 - params.bean.poisson_ratio * params.bean.poisson_ratio) / E_bean +
              (1.0 - params.wall_material.poisson_ratio * params.wall_material.poisson_ratio) /
                  params.wall_material.youngs_modulus_Pa);
-  const double F_bean = p_max * M_PI * d * d / 4.0;
-  const double overlap = std::pow(3.0 * F_bean / (4.0 * E_star * std::sqrt(0.5 * d)), 2.0 / 3.0);
+  double deflection = 0.0, overlap = 0.0, worst_ratio = -1.0;
+  std::string worst_case;
+  for (std::size_t i = 0; i < dem_cases.size(); ++i) {
+    double p_max = 0.0;
+    for (const ProfileRow& r : profiles[i]) p_max = std::max(p_max, r.normal_Pa);
+    const double F_bean = p_max * M_PI * d * d / 4.0;
+    const double delta = std::pow(3.0 * F_bean / (4.0 * E_star * std::sqrt(0.5 * d)), 2.0 / 3.0);
+    const double u = results[i].shell.max_deflection_m.value;
+    if (delta > 0.0 && u / delta > worst_ratio) {
+      worst_ratio = u / delta;
+      worst_case = results[i].name;
+      deflection = u;
+      overlap = delta;
+    }
+  }
 
   bool all_safe = true;
   for (const CaseAssessment& a : results) all_safe = all_safe && a.safe;
@@ -438,15 +451,18 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
       {"mesh_sensitivity_coarse_mesh", coarse_mesh},
       {"largest_triangle_distance_m", transfer.largest_distance_m()}};
   summary["one_way_coupling"] = {
+      {"load_case", worst_case},
       {"largest_wall_deflection_m", deflection},
       {"bean_diameter_m", d},
       {"estimated_bean_wall_overlap_m", overlap},
-      {"deflection_over_overlap", deflection / overlap},
+      {"deflection_over_overlap", overlap > 0.0 ? deflection / overlap : 0.0},
       {"deflection_over_diameter", deflection / d},
       {"note",
-       "the overlap is Hertz's for one bean of the DEM's stiffness on the wall under its share pi d^2/4 "
-       "of the largest band pressure of the fill; the wall moving far less than that justifies one-way "
-       "coupling"}};
+       "for the DEM load case with the largest ratio: its largest wall deflection against the Hertz "
+       "overlap of one bean of the DEM's stiffness on the wall under its share pi d^2/4 of that case's "
+       "largest band pressure, and against the bean diameter. A deflection far below the diameter leaves "
+       "the bed's geometry as the DEM had it; one comparable to the overlap would change the contact "
+       "forces of a bean pressed on the wall, so the coupling would need to be two-way there"}};
   summary["en1991_solid"] = {{"unit_weight_N_m3", derived.solid.unit_weight_N_m3},
                              {"unit_weight_source", derived.unit_weight_source},
                              {"lateral_pressure_ratio_K", derived.solid.lateral_pressure_ratio_K},

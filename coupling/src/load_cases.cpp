@@ -1,5 +1,7 @@
 #include "silo/coupling/load_cases.hpp"
 
+#include <Eigen/Core>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -177,13 +179,48 @@ DemLoadCase envelope_load_case(const WallLoadHistory& history, const std::vector
     for (std::size_t e : off_shell) result.element_force_N[e] = impulse[e] / duration;
   }
   std::ostringstream d;
-  d << "the envelope: for each shell cell, the "
+  d << "the envelope: for each patch of the wall, the "
     << (whole ? "whole discharge (shorter than one span of " : "span of ") << span_s << " s"
     << (whole ? ")" : "") << " with the largest mean normal force on it, among " << spans.size()
     << " spans of consecutive wall-load windows from " << seconds(result.start_s) << " to "
     << seconds(result.end_s) << "; not an equilibrium state";
   result.description = d.str();
   return result;
+}
+
+std::vector<int> wall_patches(const std::vector<WallElement>& elements,
+                              const geometry::SiloGeometry& geometry, double side_m,
+                              unsigned int& n_patches) {
+  if (!(side_m > 0.0)) throw std::invalid_argument("wall_patches: the patch side must be positive");
+  const double top =
+      geometry::meridional_position_m(geometry, geometry::WallRegion::barrel, geometry.top_z_m());
+  const unsigned int bands = std::max(1u, static_cast<unsigned int>(std::ceil(top / side_m - 1e-9)));
+  const double band = top / bands;
+  // Sectors per band from the radius at the band's middle.
+  std::vector<unsigned int> first(bands + 1, 0), sectors(bands, 1);
+  for (unsigned int k = 0; k < bands; ++k) {
+    const double s_mid = (k + 0.5) * band;
+    const double s_h =
+        geometry::meridional_position_m(geometry, geometry::WallRegion::hopper, geometry.transition_z_m());
+    const double z = s_mid <= s_h ? s_mid * std::sin(geometry.hopper_angle_to_horizontal_rad())
+                                  : geometry.transition_z_m() + (s_mid - s_h);
+    sectors[k] = std::max(
+        1u, static_cast<unsigned int>(std::lround(2.0 * M_PI * geometry.inner_radius_at(z) / side_m)));
+    first[k + 1] = first[k] + sectors[k];
+  }
+  n_patches = first[bands];
+  std::vector<int> patch(elements.size(), -1);
+  for (std::size_t e = 0; e < elements.size(); ++e) {
+    if (elements[e].region != 0 && elements[e].region != 1) continue;
+    const dealii::Point<3>& c = elements[e].centroid_m;
+    const geometry::WallLocation at = geometry::locate_on_wall(geometry, Eigen::Vector3d(c[0], c[1], c[2]));
+    const double s = geometry::meridional_position_m(geometry, at.region, at.z_m);
+    const unsigned int k = std::min(bands - 1, static_cast<unsigned int>(std::max(0.0, s) / band));
+    const unsigned int j =
+        std::min(sectors[k] - 1, static_cast<unsigned int>(at.theta_deg / 360.0 * sectors[k]));
+    patch[e] = static_cast<int>(first[k] + j);
+  }
+  return patch;
 }
 
 DerivedSolid derive_solid(const NumericTable& rest_profile, const DemRunRecord& run,

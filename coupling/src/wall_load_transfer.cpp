@@ -99,7 +99,8 @@ WallLoadTransfer::WallLoadTransfer(const fem::SiloShellModel& model, const std::
       for (const auto& cell : dof_handler.active_cell_iterators()) {
         dealii::Point<2> unit;
         try {
-          unit = dealii::GeometryInfo<2>::project_to_unit_cell(mapping.transform_real_to_unit_cell(cell, foot));
+          unit =
+              dealii::GeometryInfo<2>::project_to_unit_cell(mapping.transform_real_to_unit_cell(cell, foot));
         } catch (const std::exception&) {
           continue;
         }
@@ -112,9 +113,9 @@ WallLoadTransfer::WallLoadTransfer(const fem::SiloShellModel& model, const std::
       }
     }
     if (!located)
-      throw GeometryMismatchError("the DEM wall element " + std::to_string(e) + " at " +
-                                  describe(elements[e].centroid_m) +
-                                  " has no shell cell on its fibre: the shell mesh is not the DEM wall's silo");
+      throw GeometryMismatchError(
+          "the DEM wall element " + std::to_string(e) + " at " + describe(elements[e].centroid_m) +
+          " has no shell cell on its fibre: the shell mesh is not the DEM wall's silo");
     const unsigned int index = found.first->active_cell_index();
     by_cell[index].emplace_back(static_cast<std::uint32_t>(e),
                                 dealii::GeometryInfo<2>::project_to_unit_cell(found.second));

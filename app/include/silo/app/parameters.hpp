@@ -159,6 +159,7 @@ struct WallCheckParameters {           // subsection Wall check (silo run: the v
   double required_lba_factor = 2.0;    // Required LBA factor
   bool buckling_analysis = true;       // Buckling analysis (LBA of every load case)
   double envelope_window_s = 0.5;      // Envelope window (discharge-peak averaging window)
+  double envelope_patch_m = 0.038;     // Envelope patch size (discharge-peak: the sensors' side)
   double geometry_tolerance_m = 1e-3;  // Geometry tolerance (DEM wall to shell inner face)
   bool mesh_sensitivity = true;        // Mesh sensitivity (the governing case on a refined mesh)
 };

@@ -4,11 +4,11 @@
 //                   opens (the windows inside [settle end, opening]).
 //   discharge-mean  the mean over the steady discharge: from 20 % to 80 % of the discharged mass
 //                   (the flow rate's window).
-//   discharge-peak  the envelope: for every cell of the shell, the span of consecutive windows of the
-//                   envelope length (default 0.5 s) within the discharge with the largest normal
-//                   force on that cell's wall; each cell's triangles carry their mean force over the
-//                   span picked for the cell. Not an equilibrium state (each part of the wall takes its
-//                   own worst moment), as a design envelope is not; funnel flow's overpressures at the
+//   discharge-peak  the envelope: for every sensor-sized patch of the wall (wall_patches), the span of
+//                   consecutive windows of the envelope length (default 0.5 s) within the discharge
+//                   with the largest normal force on it; each patch's triangles carry their mean force
+//                   over the span picked for the patch. Not an equilibrium state (each part of the wall takes
+//                   its own worst moment), as a design envelope is not; funnel flow's overpressures at the
 //                   stagnant zone's edge appear here.
 //   en1991-filling, en1991-discharge  the analytic Janssen barrel and EN 1991-4 hopper pressures
 //                   (fem/silo_loads.hpp) with the bulk unit weight, Janssen's K and the wall friction
@@ -54,12 +54,22 @@ DemLoadCase centred_load_case(const WallLoadHistory& history, const std::string&
 /// description says so.
 DemLoadCase fill_load_case(const WallLoadHistory& history, const DemRunRecord& run);
 
-/// The envelope over spans of `span_s` within [t0_s, t1_s], by shell cell: `cell_of_element` maps
-/// each element to a cell (-1: not on the shell; those keep the mean over [t0_s, t1_s]). The normal
+/// The envelope over spans of `span_s` within [t0_s, t1_s], by group of elements (a patch of the wall,
+/// or a shell cell): `cell_of_element` maps each element to its group (-1: none; those keep the mean
+/// over [t0_s, t1_s]), `n_cells` groups in all. The normal
 /// force of an element is the component of its force against its normal (the beans push the wall
 /// outwards). A discharge shorter than one span uses the whole discharge (said in the description).
 DemLoadCase envelope_load_case(const WallLoadHistory& history, const std::vector<int>& cell_of_element,
                                unsigned int n_cells, double t0_s, double t1_s, double span_s);
+
+/// Sensor-sized patches of the wall for the envelope: the meridian (arc length from the orifice
+/// ring, across the transition) cut into bands of `side_m`, each band into sectors of about `side_m`
+/// of its own circumference. Returns each element's patch (-1 for elements not on the silo wall) and
+/// sets `n_patches`. The envelope at this scale is a wall pressure as a 38 mm sensor would read it,
+/// not a single triangle's (which a few bean contacts make noisy: the largest of many noisy spans
+/// would grow with the noise, not with the flow).
+std::vector<int> wall_patches(const std::vector<WallElement>& elements,
+                              const geometry::SiloGeometry& geometry, double side_m, unsigned int& n_patches);
 
 /// The EN 1991-4 style solid of a DEM run's settled bed, and where each number came from.
 struct DerivedSolid {
