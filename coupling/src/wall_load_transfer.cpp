@@ -58,19 +58,14 @@ WallLoadTransfer::WallLoadTransfer(const fem::SiloShellModel& model, const std::
   centroids_.resize(elements.size());
 
   // Every DoF's support point and component (shared triangulation: every rank holds every cell).
-  support_points_.resize(n_dofs_);
+  support_points_ = shell.dof_support_points();
   dof_component_.resize(n_dofs_);
   {
-    const dealii::Quadrature<2> support(fe.get_unit_support_points());
-    dealii::FEValues<2, 3> fv(mapping, fe, support, dealii::update_quadrature_points);
     std::vector<dealii::types::global_dof_index> dofs(dofs_per_cell_);
     for (const auto& cell : dof_handler.active_cell_iterators()) {
-      fv.reinit(cell);
       cell->get_dof_indices(dofs);
-      for (unsigned int i = 0; i < dofs_per_cell_; ++i) {
-        support_points_[dofs[i]] = fv.quadrature_point(i);
+      for (unsigned int i = 0; i < dofs_per_cell_; ++i)
         dof_component_[dofs[i]] = fe.system_to_component_index(i).first;
-      }
     }
   }
   components_.resize(dofs_per_cell_);

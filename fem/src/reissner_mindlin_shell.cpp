@@ -239,18 +239,7 @@ unsigned int ReissnerMindlinShell::constrain_lines_with_manifold(dealii::types::
 }
 
 unsigned int ReissnerMindlinShell::constrain_circumferential_displacement(unsigned int id, bool boundary) {
-  // Every DoF's support point (every rank holds every cell of a shared triangulation).
-  std::vector<dealii::Point<3>> support(dof_handler_.n_dofs());
-  {
-    const dealii::Quadrature<2> points(fe_.get_unit_support_points());
-    dealii::FEValues<2, 3> fv(mapping_, fe_, points, dealii::update_quadrature_points);
-    std::vector<dealii::types::global_dof_index> dofs(fe_.n_dofs_per_cell());
-    for (const auto& cell : dof_handler_.active_cell_iterators()) {
-      fv.reinit(cell);
-      cell->get_dof_indices(dofs);
-      for (unsigned int i = 0; i < dofs.size(); ++i) support[dofs[i]] = fv.quadrature_point(i);
-    }
-  }
+  const std::vector<dealii::Point<3>> support = dof_support_points();
   unsigned int added = 0;
   std::vector<dealii::types::global_dof_index> dofs(fe_.n_dofs_per_face());
   for (const auto& cell : dof_handler_.active_cell_iterators())
@@ -445,19 +434,23 @@ void ReissnerMindlinShell::solve() {
   compute_force_balance();
 }
 
-void ReissnerMindlinShell::compute_force_balance() {
-  // Support points of every DoF (the same on every rank).
+std::vector<dealii::Point<3>> ReissnerMindlinShell::dof_support_points() const {
+  // Every cell, not only the locally owned ones: every rank holds every cell of a shared
+  // triangulation.
   std::vector<dealii::Point<3>> support(dof_handler_.n_dofs());
-  {
-    const dealii::Quadrature<2> points(fe_.get_unit_support_points());
-    dealii::FEValues<2, 3> fe_values(mapping_, fe_, points, dealii::update_quadrature_points);
-    std::vector<dealii::types::global_dof_index> dofs(fe_.n_dofs_per_cell());
-    for (const auto& cell : dof_handler_.active_cell_iterators()) {
-      fe_values.reinit(cell);
-      cell->get_dof_indices(dofs);
-      for (unsigned int i = 0; i < dofs.size(); ++i) support[dofs[i]] = fe_values.quadrature_point(i);
-    }
+  const dealii::Quadrature<2> points(fe_.get_unit_support_points());
+  dealii::FEValues<2, 3> fe_values(mapping_, fe_, points, dealii::update_quadrature_points);
+  std::vector<dealii::types::global_dof_index> dofs(fe_.n_dofs_per_cell());
+  for (const auto& cell : dof_handler_.active_cell_iterators()) {
+    fe_values.reinit(cell);
+    cell->get_dof_indices(dofs);
+    for (unsigned int i = 0; i < dofs.size(); ++i) support[dofs[i]] = fe_values.quadrature_point(i);
   }
+  return support;
+}
+
+void ReissnerMindlinShell::compute_force_balance() {
+  const std::vector<dealii::Point<3>> support = dof_support_points();
   // r = K u - f with the unconstrained cell matrices, and the applied loads, over the owned cells.
   const unsigned int n = fe_.n_dofs_per_cell();
   dealii::FullMatrix<double> cell_matrix(n, n);

@@ -215,6 +215,8 @@ public:
   std::vector<ShellPointResult> results_on_cell(const dealii::DoFHandler<2, 3>::active_cell_iterator& cell,
                                                 const dealii::Quadrature<2>& points) const;
 
+  /// The support point (mapped node) of every DoF, the same on every rank.
+  std::vector<dealii::Point<3>> dof_support_points() const;
   const dealii::DoFHandler<2, 3>& dof_handler() const { return dof_handler_; }
   const dealii::MappingQ<2, 3>& mapping() const { return mapping_; }
   const dealii::FESystem<2, 3>& fe() const { return fe_; }
