@@ -180,6 +180,17 @@ subsection Output
   set Sensor interval    = 0.01
   set Wall load window   = 0.1
 end
+""" + (QUICK_SHELL if quick else "")
+
+
+# The quick preset's shell: degree 3 keeps `silo run` on it within a few minutes.
+QUICK_SHELL = """
+subsection Shell model
+  # Quick preset: degree 3 (75k DoFs) instead of the default 4 (133k), so that `silo run` stays within
+  # a few minutes on a 2-core machine. On this preset's DEM loads degree 3 gave the same governing case
+  # and location, and utilizations within 0.6-6 % of degree 4 (silo check at 038d82b, 2026-12-18).
+  set Degree = 3
+end
 """
 
 
