@@ -430,8 +430,9 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
     sensor_json[m.name] = {{"z_m", m.z_m}, {"mean_Pa", m.mean_Pa}, {"samples", m.samples}};
   summary["sensor_means_steady_discharge"] = sensor_json;
   summary["steady_discharge_s"] = {t20, t80};
-  // Is the peak location safe: the largest utilization of the discharge cases within a sensor's side of
-  // its height is not reported separately; the governing location and utilization above cover it.
+  // Not computed yet: the utilization at the peak-pressure sensor's height on its own (whether that
+  // location is safe); the verdict, governing location and utilization cover the whole wall, that
+  // location included.
   nlohmann::json cases = nlohmann::json::object();
   for (std::size_t i = 0; i < results.size(); ++i)
     cases[results[i].name] = case_json(results[i], i < dem_cases.size() ? &dem_cases[i] : nullptr);
