@@ -1,6 +1,7 @@
 #include "silo/app/report.hpp"
 
 #include "silo/app/atomic_file.hpp"
+#include "silo/app/shell_outputs.hpp"
 #include "silo/geometry/silo_geometry.hpp"
 
 #include <cmath>
@@ -404,9 +405,7 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
        "every load "
        "case for ParaView (one time step per case):<ul>\n";
   for (const auto& a : results) {
-    std::string stem = a.name;
-    for (char& ch : stem)
-      if (!(std::isalnum(static_cast<unsigned char>(ch)) || ch == '-' || ch == '_')) ch = '_';
+    const std::string stem = file_stem(a.name);
     h << "<li><a href=\"../wall/" << stem << ".vtu\">wall/" << stem << ".vtu</a>, <a href=\"../wall/" << stem
       << "_meridian.csv\">meridian CSV</a></li>\n";
   }

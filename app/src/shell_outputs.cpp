@@ -2,6 +2,8 @@
 
 #include "silo/app/atomic_file.hpp"
 
+#include <cctype>
+
 namespace silo::app {
 
 fem::SiloShellSettings shell_settings(const CaseParameters& params) {
@@ -31,6 +33,13 @@ fem::SiloLoadCase en1991_load_case(const CaseParameters& params, const fem::load
   c.solid_options.C_b = params.silo_loads.bottom_load_factor_C_b;
   c.solid_options.allow_shallow_hopper = true;
   return c;
+}
+
+std::string file_stem(const std::string& name) {
+  std::string stem = name;
+  for (char& c : stem)
+    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) c = '_';
+  return stem;
 }
 
 nlohmann::json vector_json(const dealii::Tensor<1, 3>& v) {

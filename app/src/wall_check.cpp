@@ -135,13 +135,6 @@ nlohmann::json case_json(const CaseAssessment& a, const DemLoadCase* dem) {
   return j;
 }
 
-std::string safe_name(const std::string& name) {
-  std::string s = name;
-  for (char& c : s)
-    if (!(std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_')) c = '_';
-  return s;
-}
-
 }  // namespace
 
 CaseParameters parameters_of_run(const fs::path& run_directory) {
@@ -270,7 +263,7 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
         std::max(a.element_resultant->moment_N_m.norm(), f_scale * geometry.barrel_radius_m());
     a.force_rel_error = (a.nodal_resultant->force_N - a.element_resultant->force_N).norm() / f_scale;
     a.moment_rel_error = (a.nodal_resultant->moment_N_m - a.element_resultant->moment_N_m).norm() / m_scale;
-    const std::string stem = safe_name(c.name);
+    const std::string stem = file_stem(c.name);
     model.write_vtu(wall_dir.string(), stem);
     vtus.emplace_back(c.name, stem + ".vtu");
     if (root) write_meridian_csv(wall_dir / (stem + "_meridian.csv"), a.meridian, c.name);
@@ -289,7 +282,7 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
                     " pressures (Janssen barrel, hopper " + a.shell.hopper_class +
                     ") of the beans as the DEM bed gives them; equivalent surface at the bed surface z = " +
                     fixed(run.bed_surface_z_m, 3) + " m";
-    const std::string stem = safe_name(c.name);
+    const std::string stem = file_stem(c.name);
     model.write_vtu(wall_dir.string(), stem);
     vtus.emplace_back(c.name, stem + ".vtu");
     if (root) write_meridian_csv(wall_dir / (stem + "_meridian.csv"), a.meridian, c.name);
@@ -501,7 +494,7 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
            "shear_down_Pa down the meridian.\n";
       o << "z_bottom_m,z_top_m,region_1";
       for (const std::string& n : names)
-        o << "," << safe_name(n) << "_normal_Pa," << safe_name(n) << "_shear_down_Pa";
+        o << "," << file_stem(n) << "_normal_Pa," << file_stem(n) << "_shear_down_Pa";
       o << "\n";
       for (std::size_t r = 0; r < profiles.front().size(); ++r) {
         const ProfileRow& row = profiles.front()[r];

@@ -23,6 +23,10 @@ fem::SiloShellSettings shell_settings(const CaseParameters& params);
 fem::SiloLoadCase en1991_load_case(const CaseParameters& params, const fem::loads::BulkSolid& solid,
                                    fem::loads::LoadCase load_case, const std::string& name);
 
+/// A load case's name as a file stem: every character but letters, digits, '-' and '_' becomes '_'
+/// (the wall check's files and the report's links to them).
+std::string file_stem(const std::string& name);
+
 /// [x, y, z].
 nlohmann::json vector_json(const dealii::Tensor<1, 3>& v);
 
