@@ -4,6 +4,7 @@
 add_library(silo_coupling STATIC
   src/dem_output.cpp
   src/load_cases.cpp
+  src/traction_projection.cpp
   src/wall_assessment.cpp
   src/wall_load_transfer.cpp)
 target_include_directories(silo_coupling PUBLIC include)

@@ -278,6 +278,20 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
     << "</b> (z = " << number(num(s, "peak_pressure_z_m"), 3) << " m, " << number(num(s, "peak_pressure_Pa"))
     << " Pa); MFI " << (s["mfi"].is_number() ? number(s["mfi"].get<double>(), 3) : std::string("&ndash;"))
     << " (above 0.3 reads as mass flow). The rule: " << html_escape(str(s, "flow_pattern_rule")) << ".</p>\n";
+  {
+    const nlohmann::json& at = s["peak_location"];
+    const bool peak_safe = str(at, "verdict") == "SAFE";
+    h << "<p>The wall where the pressure peaks (sensor " << str(at, "sensor")
+      << "'s band, s = " << number(at["meridional_band_m"][0].get<double>(), 3) << " to "
+      << number(at["meridional_band_m"][1].get<double>(), 3)
+      << " m along the wall from the orifice ring, all "
+      << "around): <b id=\"peak-location\">" << (peak_safe ? "SAFE" : "NOT SAFE") << "</b>, utilization <b>"
+      << number(num(at, "utilization"), 3) << "</b> (" << html_escape(str(at, "governing_load_case")) << ", "
+      << html_escape(str(at, "governing_criterion")) << " at " << str(at["governing_location"], "region")
+      << " z = " << number(num(at["governing_location"], "z_m"), 4)
+      << " m, theta = " << number(num(at["governing_location"], "theta_deg"), 4)
+      << " deg; von Mises, tension and deflection, the buckling factor being the whole shell's).</p>\n";
+  }
 
   h << "<h2>The case</h2>\n<table>\n";
   const auto row = [&](const std::string& k, const std::string& v) {
@@ -300,6 +314,16 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
   row("beans", number(p.bean.moisture_content_pct) + " % moisture, " + html_escape(p.bean.shape) + ", " +
                    std::to_string(count(dem, "n_particles")) + " beans, " +
                    number(num(dem, "charged_mass_kg")) + " kg");
+  {
+    // The wall-clock of the run: the DEM's (summed over its segments, if it was resumed) and the check's.
+    const double dem_clock = num(dem, "wall_clock_s"), check_clock = num(s, "wall_check_wall_clock_s");
+    const long segments = count(dem, "run_segments");
+    row("wall-clock",
+        "DEM " + number(dem_clock, 4) + " s" +
+            (segments > 1 ? " over " + std::to_string(segments) + " run segments" : std::string()) +
+            (in.dem_threads > 0 ? " on " + std::to_string(in.dem_threads) + " thread(s)" : std::string()) +
+            "; wall check " + number(check_clock, 3) + " s (shell solves, LBA, mesh sensitivity)");
+  }
   row("allowables", "stress " + number(num(s["limits"], "allowable_stress_Pa")) + " Pa; deflection " +
                         number(num(s["limits"], "deflection_limit_m")) + " m; LBA factor at least " +
                         number(num(s["limits"], "required_lba_factor")));
@@ -346,7 +370,8 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
        "von Mises "
        "[Pa]</th><th>max principal [Pa]</th><th>max deflection [m]</th><th>LBA "
        "factor</th><th>utilization</th>"
-       "<th class=\"l\">governing</th><th class=\"l\">verdict</th></tr>\n";
+       "<th class=\"l\">governing</th><th class=\"l\">verdict</th><th>utilization at sensor "
+    << str(s["peak_location"], "sensor") << "</th></tr>\n";
   for (const auto& a : results)
     h << "<tr><td class=\"l\">" << html_escape(a.name) << "</td><td class=\"l\">" << a.source << "</td><td>"
       << number(a.shell.max_von_mises_Pa.value) << "</td><td>" << number(a.shell.max_principal_Pa.value)
@@ -355,7 +380,8 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
       << number(a.utilization, 3) << "</td><td class=\"l\">" << html_escape(a.governing) << " at "
       << (a.governing_at.region == geometry::WallRegion::barrel ? "barrel" : "hopper") << " z "
       << number(a.governing_at.z_m, 3) << " m, " << number(a.governing_at.theta_deg, 3)
-      << " deg</td><td class=\"l\">" << (a.safe ? "SAFE" : "NOT SAFE") << "</td></tr>\n";
+      << " deg</td><td class=\"l\">" << (a.safe ? "SAFE" : "NOT SAFE") << "</td><td>"
+      << (a.zone ? number(a.zone->utilization, 3) : std::string("&ndash;")) << "</td></tr>\n";
   h << "</table>\n<ul>\n";
   for (const auto& a : results)
     h << "<li><b>" << html_escape(a.name) << "</b>: " << html_escape(a.description) << "</li>\n";
@@ -391,6 +417,9 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
             "|peak von Mises stress of " + html_escape(str(c, "mesh_sensitivity_case")) +
                 " on a coarser shell mesh - on this one| / on this one (" +
                 html_escape(str(c, "mesh_sensitivity_coarse_mesh")) + ")");
+  check_row("traction field", c["traction_field_resultant_rel_error"],
+            "|integral of the L2-projected DEM traction (the VTU fields) - DEM wall force| / |DEM wall "
+            "force|, largest over the DEM cases");
   check_row("DEM wall to shell", c["largest_triangle_distance_m"],
             "largest distance of a DEM triangle's centroid from the shell's inner face [m]");
   const nlohmann::json& one = s["one_way_coupling"];
@@ -403,7 +432,10 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
 
   h << "<h2>Files</h2>\n<ul>\n<li><a href=\"../wall/shell.pvd\">wall/shell.pvd</a>: the shell fields of "
        "every load "
-       "case for ParaView (one time step per case):<ul>\n";
+       "case for ParaView (one time step per case; the DEM cases also carry the DEM loads as the "
+       "L2-projected traction <code>dem_wall_traction_Pa</code>, its outward normal part "
+       "<code>dem_wall_pressure_Pa</code> and its tangential size <code>dem_wall_shear_Pa</code>, per "
+       "unit midsurface area):<ul>\n";
   for (const auto& a : results) {
     const std::string stem = file_stem(a.name);
     h << "<li><a href=\"../wall/" << stem << ".vtu\">wall/" << stem << ".vtu</a>, <a href=\"../wall/" << stem

@@ -7,6 +7,7 @@
 #include "silo/app/shell_outputs.hpp"
 #include "silo/coupling/dem_output.hpp"
 #include "silo/coupling/load_cases.hpp"
+#include "silo/coupling/traction_projection.hpp"
 #include "silo/coupling/wall_assessment.hpp"
 #include "silo/coupling/wall_load_transfer.hpp"
 #include "silo/fem/silo_shell_model.hpp"
@@ -119,6 +120,16 @@ nlohmann::json case_json(const CaseAssessment& a, const DemLoadCase* dem) {
   j["governing_criterion"] = a.governing;
   j["governing_location"] = location_json(a.governing_at);
   j["verdict"] = a.safe ? "SAFE" : "NOT SAFE";
+  if (a.zone)
+    j["peak_location"] = {{"zone", a.zone->zone.name},
+                          {"utilization", a.zone->utilization},
+                          {"utilization_parts",
+                           {{"von_mises", a.zone->von_mises_ratio},
+                            {"tension", a.zone->tension_ratio},
+                            {"deflection", a.zone->deflection_ratio}}},
+                          {"governing_criterion", a.zone->governing},
+                          {"governing_location", location_json(a.zone->governing_at)},
+                          {"verdict", a.zone->safe ? "SAFE" : "NOT SAFE"}};
   j["total_applied_force_N"] = vector_json(a.shell.total_applied_force_N);
   j["support_reaction_N"] = vector_json(a.shell.support_reaction_N);
   j["relative_residual"] = a.shell.relative_residual;
@@ -243,8 +254,28 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
     fs::create_directories(report_dir);
   }
 
+  // The flow pattern from where the mean wall pressure peaks during the steady discharge, and that
+  // sensor's band of the wall (its meridional extent, all around), rated on its own in every case:
+  // whether the wall is safe where the pressure peaks.
+  const std::vector<SensorMean> means = sensor_means(sensors, geometry, t20, t80);
+  std::size_t peak = 0;
+  for (std::size_t i = 1; i < means.size(); ++i)
+    if (means[i].mean_Pa > means[peak].mean_Pa) peak = i;
+  const bool at_or_below_transition = means[peak].name == "A" || means[peak].name == "B";
+  const std::string flow_pattern = at_or_below_transition ? "mass" : "funnel";
+  coupling::WallZone peak_zone;
+  for (const geometry::WallSensor& sensor : geometry::default_sensors(geometry))
+    if (sensor.name == means[peak].name) {
+      const double s_centre = geometry::meridional_position_m(geometry, sensor.region, sensor.z_center_m);
+      peak_zone = {"sensor " + sensor.name, s_centre - 0.5 * sensor.side_m, s_centre + 0.5 * sensor.side_m};
+    }
+
+  // The traction field of the DEM loads, for ParaView (the analysis uses the nodal loads).
+  const coupling::TractionProjection traction_projection(model);
+
   // Solve and assess every case.
   std::vector<CaseAssessment> results;
+  double traction_error = 0.0;
   std::vector<std::pair<std::string, std::string>> vtus;
   std::vector<std::vector<ProfileRow>> profiles;
   const double band = params.output.profile_band_height_m;
@@ -253,7 +284,7 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
     const dealii::Vector<double> nodal = transfer.nodal_loads(c.element_force_N);
     fem::SiloLoadCase load;
     load.name = c.name;
-    CaseAssessment a = coupling::assess_load_case(model, load, &nodal, limits);
+    CaseAssessment a = coupling::assess_load_case(model, load, &nodal, limits, &peak_zone);
     a.source = "DEM";
     a.description = c.description;
     a.element_resultant = transfer.element_resultant(c.element_force_N);
@@ -263,8 +294,17 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
         std::max(a.element_resultant->moment_N_m.norm(), f_scale * geometry.barrel_radius_m());
     a.force_rel_error = (a.nodal_resultant->force_N - a.element_resultant->force_N).norm() / f_scale;
     a.moment_rel_error = (a.nodal_resultant->moment_N_m - a.element_resultant->moment_N_m).norm() / m_scale;
+    const coupling::TractionField traction = traction_projection.project(nodal);
+    traction_error = std::max(
+        traction_error,
+        (traction_projection.resultant_N(traction.traction_Pa) - a.element_resultant->force_N).norm() /
+            f_scale);
     const std::string stem = file_stem(c.name);
-    model.write_vtu(wall_dir.string(), stem);
+    model.write_vtu(
+        wall_dir.string(), stem,
+        {{&traction_projection.vector_dof_handler(), &traction.traction_Pa, "dem_wall_traction_Pa"},
+         {&traction_projection.scalar_dof_handler(), &traction.normal_pressure_Pa, "dem_wall_pressure_Pa"},
+         {&traction_projection.scalar_dof_handler(), &traction.shear_traction_Pa, "dem_wall_shear_Pa"}});
     vtus.emplace_back(c.name, stem + ".vtu");
     if (root) write_meridian_csv(wall_dir / (stem + "_meridian.csv"), a.meridian, c.name);
     profiles.push_back(dem_pressure_profile(history.elements(), c.element_force_N, geometry, band));
@@ -275,7 +315,7 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
   }
   for (const fem::SiloLoadCase& c : code_cases) {
     const auto t_case = std::chrono::steady_clock::now();
-    CaseAssessment a = coupling::assess_load_case(model, c, nullptr, limits);
+    CaseAssessment a = coupling::assess_load_case(model, c, nullptr, limits, &peak_zone);
     a.source = "EN 1991-4";
     a.description = std::string("EN 1991-4 style ") +
                     (c.solid_options.load_case == fem::loads::LoadCase::filling ? "filling" : "discharge") +
@@ -362,13 +402,11 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
                        results[governing].shell.max_von_mises_Pa.value;
   }
 
-  // The flow pattern from where the mean wall pressure peaks during the steady discharge.
-  const std::vector<SensorMean> means = sensor_means(sensors, geometry, t20, t80);
-  std::size_t peak = 0;
-  for (std::size_t i = 1; i < means.size(); ++i)
-    if (means[i].mean_Pa > means[peak].mean_Pa) peak = i;
-  const bool at_or_below_transition = means[peak].name == "A" || means[peak].name == "B";
-  const std::string flow_pattern = at_or_below_transition ? "mass" : "funnel";
+  // The wall where the pressure peaks: the worst case over that sensor's band.
+  std::size_t peak_governing = 0;
+  for (std::size_t i = 1; i < results.size(); ++i)
+    if (results[i].zone->utilization > results[peak_governing].zone->utilization) peak_governing = i;
+  const coupling::ZoneRating& at_peak = *results[peak_governing].zone;
 
   // One-way coupling: each DEM case's largest wall deflection against a bean's Hertz overlap on the
   // wall under its share (pi d^2 / 4) of that case's largest band pressure, and against its diameter.
@@ -423,9 +461,19 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
     sensor_json[m.name] = {{"z_m", m.z_m}, {"mean_Pa", m.mean_Pa}, {"samples", m.samples}};
   summary["sensor_means_steady_discharge"] = sensor_json;
   summary["steady_discharge_s"] = {t20, t80};
-  // Not computed yet: the utilization at the peak-pressure sensor's height on its own (whether that
-  // location is safe); the verdict, governing location and utilization cover the whole wall, that
-  // location included.
+  summary["peak_location"] = {
+      {"sensor", means[peak].name},
+      {"meridional_band_m", {peak_zone.s_min_m, peak_zone.s_max_m}},
+      {"utilization", at_peak.utilization},
+      {"governing_load_case", results[peak_governing].name},
+      {"governing_criterion", at_peak.governing},
+      {"governing_location", location_json(at_peak.governing_at)},
+      {"verdict", at_peak.safe ? "SAFE" : "NOT SAFE"},
+      {"wall_points_rated", at_peak.shell.points_rated},
+      {"rule",
+       "the wall of the peak-pressure sensor's band (its meridional extent, arc length s from the orifice "
+       "ring, all around), rated in every load case on its own: von Mises, tension and deflection "
+       "against the same limits; the buckling factor belongs to the whole shell and is left out here"}};
   nlohmann::json cases = nlohmann::json::object();
   for (std::size_t i = 0; i < results.size(); ++i)
     cases[results[i].name] = case_json(results[i], i < dem_cases.size() ? &dem_cases[i] : nullptr);
@@ -443,7 +491,8 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
       {"mesh_sensitivity_coarse_max_von_mises_Pa",
        coarse_peak ? nlohmann::json(*coarse_peak) : nlohmann::json()},
       {"mesh_sensitivity_coarse_mesh", coarse_mesh},
-      {"largest_triangle_distance_m", transfer.largest_distance_m()}};
+      {"largest_triangle_distance_m", transfer.largest_distance_m()},
+      {"traction_field_resultant_rel_error", traction_error}};
   summary["one_way_coupling"] = {
       {"load_case", worst_case},
       {"largest_wall_deflection_m", deflection},
@@ -516,6 +565,14 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
   report.load_cell = &load_cell;
   report.sensor_means = means;
   report.quick_preset = options.quick_preset;
+  {
+    std::ifstream in(out / "manifest.json");
+    nlohmann::json manifest = nlohmann::json::parse(in, nullptr, false);
+    if (manifest.is_object()) {
+      const auto threads = manifest.find("threads");
+      if (threads != manifest.end() && threads->is_number_integer()) report.dem_threads = threads->get<int>();
+    }
+  }
   const ReportOutcome written = write_report(report, report_dir);
 
   // The manifest records the check beside the DEM run.
@@ -549,6 +606,9 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
               results[governing].governing_at.z_m, results[governing].governing_at.theta_deg);
   std::printf("silo check: %s flow (peak mean wall pressure on sensor %s, z = %.3f m; MFI %.3f)\n",
               flow_pattern.c_str(), means[peak].name.c_str(), means[peak].z_m, run.mfi);
+  std::printf("silo check: the wall at sensor %s: %s (utilization %.3g, %s, %s, z = %.3f m)\n",
+              means[peak].name.c_str(), at_peak.safe ? "SAFE" : "NOT SAFE", at_peak.utilization,
+              results[peak_governing].name.c_str(), at_peak.governing.c_str(), at_peak.governing_at.z_m);
   std::printf("silo check: force kept to %.1e, vertical equilibrium of the fill %.2e, mesh sensitivity %s\n",
               force_error, vertical_error,
               mesh_sensitivity ? fixed(*mesh_sensitivity, 4).c_str() : "not computed");

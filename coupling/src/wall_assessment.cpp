@@ -38,8 +38,36 @@ void rate(CaseAssessment& a, const AssessmentLimits& limits) {
   a.safe = a.utilization <= 1.0;
 }
 
+ZoneRating rate_zone(const fem::SiloShellModel& model, const WallZone& zone, const AssessmentLimits& limits) {
+  if (!(zone.s_max_m >= zone.s_min_m))
+    throw std::invalid_argument("the wall zone " + zone.name + " has its upper end below its lower one");
+  const geometry::SiloGeometry& geometry = model.settings().geometry;
+  ZoneRating r;
+  r.zone = zone;
+  r.shell = model.summary([&](const geometry::WallLocation& at) {
+    const double s = geometry::meridional_position_m(geometry, at.region, at.z_m);
+    return s >= zone.s_min_m && s <= zone.s_max_m;
+  });
+  if (r.shell.points_rated == 0)
+    throw std::invalid_argument("no point of the shell lies in the wall zone " + zone.name + " (s = " +
+                                std::to_string(zone.s_min_m) + " to " + std::to_string(zone.s_max_m) + " m)");
+  // The same ratios as rate() without the (global) buckling one.
+  CaseAssessment a;
+  a.shell = r.shell;
+  rate(a, limits);
+  r.von_mises_ratio = a.von_mises_ratio;
+  r.tension_ratio = a.tension_ratio;
+  r.deflection_ratio = a.deflection_ratio;
+  r.utilization = a.utilization;
+  r.governing = a.governing;
+  r.governing_at = a.governing_at;
+  r.safe = a.safe;
+  return r;
+}
+
 CaseAssessment assess_load_case(fem::SiloShellModel& model, const fem::SiloLoadCase& load_case,
-                                const dealii::Vector<double>* nodal_loads, const AssessmentLimits& limits) {
+                                const dealii::Vector<double>* nodal_loads, const AssessmentLimits& limits,
+                                const WallZone* zone) {
   CaseAssessment a;
   a.name = load_case.name;
   dealii::Vector<double>& loads = model.nodal_loads();
@@ -52,6 +80,7 @@ CaseAssessment assess_load_case(fem::SiloShellModel& model, const fem::SiloLoadC
   }
   model.solve(load_case);
   a.shell = model.summary();
+  if (zone) a.zone = rate_zone(model, *zone, limits);
   if (limits.buckling_analysis) a.shell.lba_factor = model.linear_buckling_factor();
   a.meridian = model.meridian(8);
   rate(a, limits);

@@ -203,13 +203,18 @@ WallPointResult SiloShellModel::wall_result(const dealii::DoFHandler<2, 3>::acti
   return wall_results_on_cell(cell, dealii::Quadrature<2>(unit_point)).front();
 }
 
-SiloShellSummary SiloShellModel::summary() const {
+SiloShellSummary SiloShellModel::summary() const { return summary({}); }
+
+SiloShellSummary SiloShellModel::summary(
+    const std::function<bool(const geometry::WallLocation&)>& where) const {
   if (!solved_) throw std::logic_error("summary: solve a load case first");
   SiloShellSummary s;
   const dealii::QGaussLobatto<2> points(settings_.shell.degree + 1);
   bool first = true;
   for (const auto& cell : shell_->dof_handler().active_cell_iterators()) {
     for (const WallPointResult& w : wall_results_on_cell(cell, points)) {
+      if (where && !where(w.location)) continue;
+      ++s.points_rated;
       const double vm = std::max(w.sigma_vm_inner_Pa, w.sigma_vm_outer_Pa);
       if (first || vm > s.max_von_mises_Pa.value) s.max_von_mises_Pa = {vm, w.location};
       if (first || w.sigma_max_principal_Pa > s.max_principal_Pa.value)
@@ -251,7 +256,8 @@ std::vector<WallPointResult> SiloShellModel::meridian(unsigned int per_cell) con
   return rows;
 }
 
-std::string SiloShellModel::write_vtu(const std::string& directory, const std::string& stem) const {
+std::string SiloShellModel::write_vtu(const std::string& directory, const std::string& stem,
+                                      const std::vector<ExtraField>& extra) const {
   if (!solved_) throw std::logic_error("write_vtu: solve a load case first");
   const unsigned int degree = settings_.shell.degree;
   // The stress fields as discontinuous Q_p fields, evaluated at their support points.
@@ -316,6 +322,21 @@ std::string SiloShellModel::write_vtu(const std::string& directory, const std::s
       6, dealii::DataComponentInterpretation::component_is_part_of_vector);
   data_out.add_data_vector(shell_->dof_handler(), shell_->solution(), solution_names, interpretation);
   for (std::size_t f = 0; f < names.size(); ++f) data_out.add_data_vector(dg_handler, fields[f], names[f]);
+  for (const ExtraField& field : extra) {
+    if (&field.dof_handler->get_triangulation() != triangulation_.get())
+      throw std::invalid_argument("write_vtu: the field " + field.name + " is not on this model's mesh");
+    const unsigned int components = field.dof_handler->get_fe().n_components();
+    if (components == 1) {
+      data_out.add_data_vector(*field.dof_handler, *field.values, field.name);
+    } else if (components == 3) {
+      data_out.add_data_vector(*field.dof_handler, *field.values, std::vector<std::string>(3, field.name),
+                               std::vector<dealii::DataComponentInterpretation::DataComponentInterpretation>(
+                                   3, dealii::DataComponentInterpretation::component_is_part_of_vector));
+    } else {
+      throw std::invalid_argument("write_vtu: the field " + field.name +
+                                  " is neither a scalar nor a 3-vector");
+    }
+  }
   dealii::Vector<double> region(triangulation_->n_active_cells());
   for (const auto& cell : triangulation_->active_cell_iterators())
     region[cell->active_cell_index()] = static_cast<double>(cell->material_id());

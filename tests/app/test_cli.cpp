@@ -547,6 +547,17 @@ TEST_F(SiloCli, RunGoesFromTheDischargeToAVerdictAndAReport) {
   EXPECT_LT(checks["moment_conservation_rel_error"].get<double>(), 1e-12);
   EXPECT_LT(checks["vertical_equilibrium_rel_error"].get<double>(), 0.01) << checks.dump();
   EXPECT_TRUE(checks["mesh_sensitivity_rel"].is_number());
+  // The ParaView traction field integrates to the DEM loads it shows.
+  EXPECT_LT(checks["traction_field_resultant_rel_error"].get<double>(), 1e-9) << checks.dump();
+  // The wall where the pressure peaks is rated on its own: the peak sensor's band, never worse than
+  // the whole wall, and every case rates it.
+  const nlohmann::json& at_peak = s["peak_location"];
+  EXPECT_EQ(at_peak["sensor"], s["peak_pressure_sensor"]);
+  EXPECT_TRUE(at_peak["verdict"] == "SAFE" || at_peak["verdict"] == "NOT SAFE") << at_peak.dump();
+  EXPECT_GT(at_peak["wall_points_rated"].get<double>(), 0.0);
+  EXPECT_LE(at_peak["utilization"].get<double>(), s["utilization"].get<double>());
+  for (const auto& [name, c] : s["load_cases"].items())
+    EXPECT_LE(c["peak_location"]["utilization"].get<double>(), c["utilization"].get<double>()) << name;
   // The shell's supports carry what the DEM loads (and the wall's weight) put on it.
   const nlohmann::json& fill = s["load_cases"]["fill"];
   for (int k = 0; k < 3; ++k)
@@ -617,6 +628,7 @@ TEST_F(SiloCli, TheReportLoadsInAHeadlessBrowserAndShowsItsPlots) {
       << read(log);
   const std::string text = read(dom);
   EXPECT_NE(text.find("id=\"verdict\""), std::string::npos);
+  EXPECT_NE(text.find("id=\"peak-location\""), std::string::npos);
   EXPECT_TRUE(text.find(">SAFE<") != std::string::npos || text.find(">NOT SAFE<") != std::string::npos);
   std::size_t figures = 0, drawn = 0;
   for (std::size_t at = text.find("<figure"); at != std::string::npos; at = text.find("<figure", at + 1)) {

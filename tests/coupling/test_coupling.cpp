@@ -1,17 +1,23 @@
 // The coupling's laws: the DEM wall loads reach the shell with their total force and moment kept to
 // round-off; a shell of another silo is refused; the envelope picks each cell's worst span; the
-// Janssen fit recovers the K and wall friction of a synthetic bed; a settled bed's wall loads balance
-// its weight.
+// Janssen fit recovers the K and wall friction of a synthetic bed; the L2-projected traction field
+// carries the loads' resultant and reads a uniform pressure as itself; a wall zone is rated over its
+// own points.
 #include "silo/coupling/dem_output.hpp"
 #include "silo/coupling/load_cases.hpp"
+#include "silo/coupling/traction_projection.hpp"
+#include "silo/coupling/wall_assessment.hpp"
 #include "silo/coupling/wall_load_transfer.hpp"
 #include "silo/fem/silo_shell_model.hpp"
 #include "silo/geometry/wall_mesh.hpp"
 
 #include <deal.II/base/mpi.h>
+#include <deal.II/base/quadrature.h>
+#include <deal.II/fe/fe_values.h>
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <random>
@@ -71,6 +77,13 @@ std::vector<dealii::Tensor<1, 3>> random_wall_forces(const std::vector<WallEleme
   return forces;
 }
 
+/// A uniform pressure p [Pa] on every triangle, outwards (against the triangles' inward normals).
+std::vector<dealii::Tensor<1, 3>> uniform_wall_forces(const std::vector<WallElement>& elements, double p) {
+  std::vector<dealii::Tensor<1, 3>> forces(elements.size());
+  for (std::size_t e = 0; e < elements.size(); ++e) forces[e] = -p * elements[e].area_m2 * elements[e].normal;
+  return forces;
+}
+
 void expect_conservative(unsigned int degree, unsigned int circumferential) {
   const silo::fem::SiloShellSettings settings = shell_settings(degree, circumferential);
   const silo::fem::SiloShellModel model(settings, MPI_COMM_SELF);
@@ -108,8 +121,7 @@ TEST(WallLoadTransfer, AUniformPressureOnTheDemTrianglesGivesTheBarrelsHoopForce
   const std::vector<WallElement> elements = dem_wall_elements(settings.geometry);
   const WallLoadTransfer transfer(model, elements, 1e-3);
   const double p = 1000.0;
-  std::vector<dealii::Tensor<1, 3>> forces(elements.size());
-  for (std::size_t e = 0; e < elements.size(); ++e) forces[e] = -p * elements[e].area_m2 * elements[e].normal;
+  const std::vector<dealii::Tensor<1, 3>> forces = uniform_wall_forces(elements, p);
   const silo::coupling::LoadResultant dem = transfer.element_resultant(forces);
   // No horizontal resultant; the vertical one is p on the cone's ring (inscribed 64-gon: 0.16 % less).
   const double R = settings.geometry.barrel_radius_m(), r = settings.geometry.orifice_radius_m();
@@ -217,6 +229,121 @@ TEST(LoadCases, TheJanssenFitRecoversTheBedsKAndWallFriction) {
   EXPECT_NEAR(d.solid.wall_friction_barrel_mu, mu, 1e-12);
   EXPECT_NEAR(d.solid.wall_friction_hopper_mu, 0.25, 1e-12);
   EXPECT_GE(d.bands_used, 10u);
+}
+
+/// The reference silo's shell (degree 3, 16 cells around), its DEM wall and their transfer, for the
+/// projection's tests.
+class TractionProjectionTest : public ::testing::Test {
+protected:
+  const silo::fem::SiloShellSettings settings = shell_settings(3, 16);
+  const silo::fem::SiloShellModel model{settings, MPI_COMM_SELF};
+  const std::vector<WallElement> elements = dem_wall_elements(settings.geometry);
+  const WallLoadTransfer transfer{model, elements, 1e-3};
+  const silo::coupling::TractionProjection projection{model};
+};
+
+TEST_F(TractionProjectionTest, TheProjectedTractionCarriesTheTrianglesTotalForce) {
+  // int t_h dA = 1^T M t = 1^T F: the field of random bean forces (pressure and friction) integrates
+  // to the triangles' resultant, to the CG tolerance.
+  const std::vector<dealii::Tensor<1, 3>> forces = random_wall_forces(elements, 11);
+  const silo::coupling::TractionField field = projection.project(transfer.nodal_loads(forces));
+  const dealii::Tensor<1, 3> dem = transfer.element_resultant(forces).force_N;
+  const dealii::Tensor<1, 3> projected = projection.resultant_N(field.traction_Pa);
+  const double error = (projected - dem).norm() / dem.norm();
+  std::printf(
+      "projected traction: resultant (%.6g, %.6g, %.6g) N against (%.6g, %.6g, %.6g) N, relative "
+      "error %.2e, %u CG iterations\n",
+      projected[0], projected[1], projected[2], dem[0], dem[1], dem[2], error, field.cg_iterations);
+  EXPECT_LT(error, 1e-9);
+  EXPECT_GT(field.cg_iterations, 0u);
+}
+
+TEST_F(TractionProjectionTest, AUniformPressureReadsAsItselfPerMidsurfaceArea) {
+  // A uniform pressure p on the DEM triangles: mid-barrel, the projected normal traction per unit
+  // midsurface area is p R / (R + t/2) (the inner face's load spread over the larger midsurface)
+  // and the tangential part vanishes. Not to round-off: the load vector is the triangles' centroid
+  // rule on the hat functions, exact around (64 facets on 16 cells: the kinks fall on facet edges)
+  // but not along the wall, where the rows of triangles (about 6.5 mm) and the cells (about 8 mm)
+  // do not line up: the sampling beats over several cells (+1.2 % over the mid-barrel here, made
+  // up for elsewhere: the whole barrel's triangles and area give p R / (R + t/2) to 0.2 %). The
+  // facets of the inscribed 64-gon carry 0.16 % less. The worst node and the mean are printed.
+  const double p = 1000.0;
+  const std::vector<dealii::Tensor<1, 3>> forces = uniform_wall_forces(elements, p);
+  const silo::coupling::TractionField field = projection.project(transfer.nodal_loads(forces));
+  const double R = settings.geometry.barrel_radius_m(), t = settings.geometry.barrel_wall_thickness_m;
+  const double expected = p * R / (R + 0.5 * t);
+  const double z_t = settings.geometry.transition_z_m(), H = settings.geometry.barrel_height_m;
+  const std::vector<dealii::Point<2>> unit =
+      projection.scalar_dof_handler().get_fe().get_unit_support_points();
+  dealii::FEValues<2, 3> fv(model.shell().mapping(), projection.scalar_dof_handler().get_fe(),
+                            dealii::Quadrature<2>(unit), dealii::update_quadrature_points);
+  std::vector<dealii::types::global_dof_index> dofs(unit.size());
+  double worst = 0.0, worst_shear = 0.0, mean = 0.0;
+  unsigned int nodes = 0;
+  for (const auto& cell : projection.scalar_dof_handler().active_cell_iterators()) {
+    fv.reinit(cell);
+    cell->get_dof_indices(dofs);
+    for (unsigned int k = 0; k < unit.size(); ++k) {
+      const double z = fv.quadrature_point(k)[2];
+      if (z < z_t + 0.3 * H || z > z_t + 0.7 * H) continue;
+      worst = std::max(worst, std::abs(field.normal_pressure_Pa[dofs[k]] / expected - 1.0));
+      mean += field.normal_pressure_Pa[dofs[k]] / expected;
+      worst_shear = std::max(worst_shear, field.shear_traction_Pa[dofs[k]] / expected);
+      ++nodes;
+    }
+  }
+  std::printf(
+      "mid-barrel projected pressure: worst relative deviation %.2e from p R / (R + t/2) = %.2f Pa, "
+      "mean %.5f of it, worst shear %.2e of it, over %u nodes\n",
+      worst, expected, mean / nodes, worst_shear, nodes);
+  EXPECT_GT(nodes, 100u);
+  EXPECT_LT(worst, 2e-2);
+  EXPECT_LT(worst_shear, 1e-2);
+}
+
+TEST(WallAssessment, AZoneIsRatedOverItsOwnPointsOnly) {
+  // Uniform pressure: the zone of sensor C's band mid-barrel takes the maxima of its own points
+  // (within the band, no larger than the whole wall's) and matches the axisymmetric meridian there.
+  const silo::fem::SiloShellSettings settings = shell_settings(2, 16);
+  silo::fem::SiloShellModel model(settings, MPI_COMM_SELF);
+  const std::vector<WallElement> elements = dem_wall_elements(settings.geometry);
+  const WallLoadTransfer transfer(model, elements, 1e-3);
+  const std::vector<dealii::Tensor<1, 3>> forces = uniform_wall_forces(elements, 2000.0);
+  const dealii::Vector<double> nodal = transfer.nodal_loads(forces);
+  silo::fem::SiloLoadCase load;
+  load.name = "uniform";
+  silo::coupling::AssessmentLimits limits;
+  limits.buckling_analysis = false;
+  const silo::geometry::SiloGeometry& g = settings.geometry;
+  silo::coupling::WallZone zone;
+  for (const silo::geometry::WallSensor& sensor : silo::geometry::default_sensors(g))
+    if (sensor.name == "C") {
+      const double s = silo::geometry::meridional_position_m(g, sensor.region, sensor.z_center_m);
+      zone = {"sensor C", s - 0.5 * sensor.side_m, s + 0.5 * sensor.side_m};
+    }
+  const silo::coupling::CaseAssessment a =
+      silo::coupling::assess_load_case(model, load, &nodal, limits, &zone);
+  ASSERT_TRUE(a.zone.has_value());
+  const silo::coupling::ZoneRating& r = *a.zone;
+  const double s_at = silo::geometry::meridional_position_m(g, r.governing_at.region, r.governing_at.z_m);
+  EXPECT_GE(s_at, zone.s_min_m);
+  EXPECT_LE(s_at, zone.s_max_m);
+  EXPECT_GT(r.shell.points_rated, 0u);
+  EXPECT_LT(r.shell.points_rated, a.shell.points_rated);
+  EXPECT_LE(r.shell.max_von_mises_Pa.value, a.shell.max_von_mises_Pa.value);
+  EXPECT_LE(r.utilization, a.utilization);
+  double meridian_vm = 0.0;
+  for (const silo::fem::WallPointResult& w : a.meridian) {
+    const double s = silo::geometry::meridional_position_m(g, w.location.region, w.location.z_m);
+    if (s >= zone.s_min_m && s <= zone.s_max_m)
+      meridian_vm = std::max({meridian_vm, w.sigma_vm_inner_Pa, w.sigma_vm_outer_Pa});
+  }
+  std::printf("sensor C's band: %u points, max von Mises %.1f Pa (meridian %.1f Pa, whole wall %.1f Pa)\n",
+              r.shell.points_rated, r.shell.max_von_mises_Pa.value, meridian_vm,
+              a.shell.max_von_mises_Pa.value);
+  EXPECT_NEAR(r.shell.max_von_mises_Pa.value / meridian_vm, 1.0, 0.01);
+  silo::coupling::WallZone outside{"above the top", 10.0, 11.0};
+  EXPECT_THROW(silo::coupling::rate_zone(model, outside, limits), std::invalid_argument);
 }
 
 }  // namespace

@@ -48,6 +48,7 @@ struct ReportInput {
   const coupling::NumericTable* load_cell = nullptr;               ///< mass.csv
   std::vector<SensorMean> sensor_means;
   bool quick_preset = false;
+  int dem_threads = 0;  ///< OpenMP threads of the DEM run (its manifest), 0 if not recorded
 };
 
 struct ReportOutcome {

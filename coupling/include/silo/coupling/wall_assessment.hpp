@@ -30,6 +30,26 @@ struct AssessmentLimits {
   bool buckling_analysis = true;
 };
 
+/// A zone of the wall: the ring band of meridional arc length s_min..s_max (s from the orifice ring
+/// up along the inner wall, all around), e.g. the height of the sensor where the pressure peaks.
+struct WallZone {
+  std::string name;
+  double s_min_m = 0.0, s_max_m = 0.0;
+};
+
+/// A load case rated over one zone of the wall only: its largest stresses and deflection there
+/// against the same allowables. The buckling factor belongs to the whole shell (its first mode is
+/// global), so the zone's utilization leaves it out; the case's utilization includes it.
+struct ZoneRating {
+  WallZone zone;
+  fem::SiloShellSummary shell;  ///< the maxima over the zone's points
+  double von_mises_ratio = 0.0, tension_ratio = 0.0, deflection_ratio = 0.0;
+  double utilization = 0.0;
+  std::string governing;
+  geometry::WallLocation governing_at{geometry::WallRegion::barrel, 0.0, 0.0};
+  bool safe = false;
+};
+
 struct CaseAssessment {
   std::string name;
   std::string source;  ///< "DEM" or "EN 1991-4"
@@ -46,12 +66,18 @@ struct CaseAssessment {
   std::optional<LoadResultant> element_resultant, nodal_resultant;
   double force_rel_error = 0.0, moment_rel_error = 0.0;
   std::vector<fem::WallPointResult> meridian;  ///< theta = 0
+  std::optional<ZoneRating> zone;              ///< the case over the zone asked for
 };
 
 /// Solves `load_case` on `model` with `nodal_loads` (the DEM loads through the transfer; null for a
-/// code load case) and assesses it.
+/// code load case) and assesses it, over the whole wall and, if given, over `zone` on its own.
 CaseAssessment assess_load_case(fem::SiloShellModel& model, const fem::SiloLoadCase& load_case,
-                                const dealii::Vector<double>* nodal_loads, const AssessmentLimits& limits);
+                                const dealii::Vector<double>* nodal_loads, const AssessmentLimits& limits,
+                                const WallZone* zone = nullptr);
+
+/// The solved case of `model` rated over `zone`. Throws std::invalid_argument when no wall point
+/// (Gauss-Lobatto point of the shell's cells) lies in the zone.
+ZoneRating rate_zone(const fem::SiloShellModel& model, const WallZone& zone, const AssessmentLimits& limits);
 
 /// Fills the utilization ratios, the governing criterion and the verdict from `shell` and the limits.
 void rate(CaseAssessment& assessment, const AssessmentLimits& limits);

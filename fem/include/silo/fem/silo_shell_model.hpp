@@ -19,6 +19,7 @@
 #include <deal.II/base/mpi.h>
 #include <deal.II/grid/tria.h>
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -94,7 +95,8 @@ struct SiloShellSummary {
   double relative_residual = 0.0;
   unsigned int n_dofs = 0, n_cells = 0, mpi_ranks = 1;
   std::optional<double> lba_factor;
-  std::string hopper_class;  ///< "steep" / "shallow" for a solid load case, else empty
+  std::string hopper_class;       ///< "steep" / "shallow" for a solid load case, else empty
+  unsigned int points_rated = 0;  ///< wall points the maxima are taken over
 };
 
 class SiloShellModel {
@@ -115,6 +117,8 @@ public:
 
   /// The results at every Gauss-Lobatto point (p + 1 per direction) of every cell, and their maxima.
   SiloShellSummary summary() const;
+  /// The same with the maxima taken over the points where `where` holds only (a wall zone).
+  SiloShellSummary summary(const std::function<bool(const geometry::WallLocation&)>& where) const;
 
   /// The meridian theta = 0: `per_cell` points per cell from the orifice to the top, each cell's
   /// ends included (so the crease appears once from each side).
@@ -128,10 +132,20 @@ public:
   WallPointResult wall_result(const dealii::DoFHandler<2, 3>::active_cell_iterator& cell,
                               const dealii::Point<2>& unit_point) const;
 
+  /// A field beside the solution in the ParaView output: values on a DoFHandler of this model's
+  /// triangulation, scalar or a 3-vector (its components written as one vector).
+  struct ExtraField {
+    const dealii::DoFHandler<2, 3>* dof_handler;
+    const dealii::Vector<double>* values;
+    std::string name;
+  };
+
   /// ParaView output of the solved case: `stem`.vtu (curved cells of the mapping's degree) with the
-  /// displacement, normal deflection, membrane forces, moments and face stresses, written by rank 0
-  /// from the whole mesh. Returns the file name written (on rank 0; empty elsewhere).
-  std::string write_vtu(const std::string& directory, const std::string& stem) const;
+  /// displacement, normal deflection, membrane forces, moments and face stresses and the `extra`
+  /// fields, written by rank 0 from the whole mesh. Returns the file name written (on rank 0; empty
+  /// elsewhere).
+  std::string write_vtu(const std::string& directory, const std::string& stem,
+                        const std::vector<ExtraField>& extra = {}) const;
 
   const ReissnerMindlinShell& shell() const { return *shell_; }
   const SiloShellSettings& settings() const { return settings_; }
