@@ -565,27 +565,19 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
   report.load_cell = &load_cell;
   report.sensor_means = means;
   report.quick_preset = options.quick_preset;
+  // The DEM run's manifest, read once: its thread count goes into the report, and the check is
+  // recorded in it beside the run (a missing or unreadable one is started afresh).
+  nlohmann::json manifest;
   {
     std::ifstream in(out / "manifest.json");
-    nlohmann::json manifest = nlohmann::json::parse(in, nullptr, false);
-    if (manifest.is_object()) {
-      const auto threads = manifest.find("threads");
-      if (threads != manifest.end() && threads->is_number_integer()) report.dem_threads = threads->get<int>();
-    }
+    manifest = nlohmann::json::parse(in, nullptr, false);
+    if (!manifest.is_object()) manifest = nlohmann::json::object();
   }
+  const auto threads = manifest.find("threads");
+  if (threads != manifest.end() && threads->is_number_integer()) report.dem_threads = threads->get<int>();
   const ReportOutcome written = write_report(report, report_dir);
 
-  // The manifest records the check beside the DEM run.
   {
-    nlohmann::json manifest;
-    std::ifstream in(out / "manifest.json");
-    if (in) {
-      try {
-        in >> manifest;
-      } catch (const nlohmann::json::exception&) {
-        manifest = nlohmann::json::object();
-      }
-    }
     nlohmann::json outputs = {{"summary", "summary.json"},
                               {"shell", "wall/shell.pvd"},
                               {"pressure_profiles", "wall/pressure_profiles.csv"},
