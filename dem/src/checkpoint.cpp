@@ -199,7 +199,8 @@ void Simulation::transfer_state(Self& self, Io& io) {
   io.array(self.pair_start_);
   io.array(self.pair_b_);
   io.array(self.pair_a_);
-  io.array(self.pair_history_);
+  io.array(self.pair_tangential_spring_);
+  io.array(self.pair_rolling_spring_);
   io.array(self.pair_load_);
   io.array(self.reverse_start_);
   io.array(self.pair_reverse_slot_);
@@ -212,7 +213,8 @@ void Simulation::transfer_state(Self& self, Io& io) {
   io.array(self.body_wall_normal_);
   io.array(self.saved_start_);
   io.array(self.saved_partner_);
-  io.array(self.saved_history_);
+  io.array(self.saved_tangential_spring_);
+  io.array(self.saved_rolling_spring_);
   io.array(self.cell_triangle_start_);
   io.array(self.cell_triangles_);
   io.value(self.walls_binned_);
@@ -235,6 +237,7 @@ void Simulation::save_state(CheckpointWriter& out) const {
   out.value(static_cast<std::uint64_t>(walls_.size()));
   out.value(static_cast<std::uint64_t>(planes_.size()));
   out.value(settings_.time_step_s);
+  out.value(static_cast<std::uint32_t>(settings_.rolling_resistance));
   transfer_state(*this, out);
 }
 
@@ -254,6 +257,11 @@ void Simulation::load_state(CheckpointReader& in) {
                                              " s, this system's " + std::to_string(settings_.time_step_s) +
                                              " s");
 
+  const auto rolling = in.value<std::uint32_t>();
+  in.expect(rolling == static_cast<std::uint32_t>(settings_.rolling_resistance),
+            std::string("the checkpoint's rolling resistance model differs from this system's (") +
+                to_string(settings_.rolling_resistance) + ")");
+
   transfer_state(*this, in);
 
   const std::size_t nb = body_id_.size();
@@ -271,6 +279,11 @@ void Simulation::load_state(CheckpointReader& in) {
                 sphere_force_.size() == ns && sphere_torque_.size() == ns &&
                 sphere_position_at_build_.size() == ns && wall_slot_count_.size() == ns,
             "the sphere arrays differ in length");
+  const std::size_t np = pair_b_.size();
+  in.expect(pair_a_.size() == np && pair_tangential_spring_.size() == np &&
+                pair_rolling_spring_.size() == (rolling_has_spring() ? np : 0) && pair_load_.size() == np &&
+                pair_reverse_slot_.size() == np,
+            "the pair arrays differ in length");
   for (const std::uint8_t slots : wall_slot_count_)
     in.expect(slots <= max_wall_contacts_per_sphere, "a sphere with more wall contacts than it can hold");
   index_wall_slots();

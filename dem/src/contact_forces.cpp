@@ -108,7 +108,8 @@ void Simulation::compute_forces_with() {
         PairLoad& load = pair_load_[pair_reverse_slot_[p]];
         load.force.setZero();
         load.torque_b.setZero();
-        pair_history_[p] = ContactHistory{};
+        pair_tangential_spring_[p].setZero();
+        if constexpr (Rolling::has_history) pair_rolling_spring_[p].setZero();
         continue;
       }
       ++contacts;
@@ -134,10 +135,14 @@ void Simulation::compute_forces_with() {
 
       const PairCoefficients& coeff = pair_table_(sphere_material_[a], sphere_material_[b]);
       double normal_stiffness = 0.0;
-      ContactHistory& history = pair_history_[p];
+      ContactHistory history;
+      history.tangential_displacement = pair_tangential_spring_[p];
+      if constexpr (Rolling::has_history) history.rolling_torque = pair_rolling_spring_[p];
       const ContactResult r = Normal::force(k, coeff, history, dt, normal_stiffness);
       const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, r.normal_force_N, normal_stiffness,
                                            history, dt, rolling_damping);
+      pair_tangential_spring_[p] = history.tangential_displacement;
+      if constexpr (Rolling::has_history) pair_rolling_spring_[p] = history.rolling_torque;
       PairLoad& load = pair_load_[pair_reverse_slot_[p]];
       load.force = r.force;
       load.torque_b = arm_b.cross(-r.force) - rolling;

@@ -12,14 +12,6 @@
 #include <numeric>
 
 namespace silo::dem {
-namespace {
-
-bool has_history(const ContactHistory& h) {
-  return h.tangential_displacement.squaredNorm() > 0.0 || h.rolling_torque.squaredNorm() > 0.0;
-}
-
-}  // namespace
-
 void Simulation::setup_grid() {
   skin_ = settings_.skin_m > 0.0 ? settings_.skin_m : 0.4 * 2.0 * max_sphere_radius_;
   const double cutoff = 2.0 * max_sphere_radius_ + skin_;
@@ -83,25 +75,32 @@ void Simulation::rebuild_neighbor_lists() {
 
 void Simulation::save_pair_history() {
   // CSR keyed by the smaller sphere id of each pair that carries history.
+  const bool rolling = rolling_has_spring();
+  auto has_history = [&](std::size_t p) {
+    return pair_tangential_spring_[p].squaredNorm() > 0.0 ||
+           (rolling && pair_rolling_spring_[p].squaredNorm() > 0.0);
+  };
   saved_start_.assign(next_sphere_id_ + 1, 0);
   std::size_t count = 0;
   for (std::size_t p = 0; p < pair_a_.size(); ++p) {
-    if (!has_history(pair_history_[p])) continue;
+    if (!has_history(p)) continue;
     const GlobalId key = std::min(sphere_id_[pair_a_[p]], sphere_id_[pair_b_[p]]);
     ++saved_start_[key + 1];
     ++count;
   }
   std::partial_sum(saved_start_.begin(), saved_start_.end(), saved_start_.begin());
   saved_partner_.resize(count);
-  saved_history_.resize(count);
+  saved_tangential_spring_.resize(count);
+  saved_rolling_spring_.resize(rolling ? count : 0);
   std::vector<std::uint32_t> fill(saved_start_.begin(), saved_start_.end() - 1);
   for (std::size_t p = 0; p < pair_a_.size(); ++p) {
-    if (!has_history(pair_history_[p])) continue;
+    if (!has_history(p)) continue;
     const GlobalId ga = sphere_id_[pair_a_[p]], gb = sphere_id_[pair_b_[p]];
     const GlobalId key = std::min(ga, gb);
     const std::uint32_t slot = fill[key]++;
     saved_partner_[slot] = std::max(ga, gb);
-    saved_history_[slot] = pair_history_[p];
+    saved_tangential_spring_[slot] = pair_tangential_spring_[p];
+    if (rolling) saved_rolling_spring_[slot] = pair_rolling_spring_[p];
   }
   history_saved_ = true;
 }
@@ -205,7 +204,9 @@ void Simulation::build_pair_list() {
   const std::size_t total = pair_start_[n];
   pair_a_.resize(total);
   pair_b_.resize(total);
-  pair_history_.resize(total);
+  const bool rolling = rolling_has_spring();
+  pair_tangential_spring_.resize(total);
+  pair_rolling_spring_.resize(rolling ? total : 0);
   pair_load_.resize(total);
   // Each block writes its pairs at their place in the merged list.
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1)
@@ -220,8 +221,12 @@ void Simulation::build_pair_list() {
     }
     for (std::size_t i = 0; i < list_b.size(); ++i) {
       pair_b_[offset + i] = list_b[i];
-      pair_history_[offset + i] =
-          list_source[i] == no_history ? ContactHistory{} : saved_history_[list_source[i]];
+      const std::uint32_t source = list_source[i];
+      pair_tangential_spring_[offset + i] =
+          source == no_history ? Vec3(Vec3::Zero()) : saved_tangential_spring_[source];
+      if (rolling)
+        pair_rolling_spring_[offset + i] =
+            source == no_history ? Vec3(Vec3::Zero()) : saved_rolling_spring_[source];
     }
   }
 

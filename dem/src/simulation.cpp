@@ -403,6 +403,54 @@ bool Simulation::is_free(const Vec3& centre, double radius, double gap) const {
   return true;
 }
 
+namespace {
+
+template <typename T>
+std::size_t capacity_bytes(const std::vector<T>& v) {
+  return v.capacity() * sizeof(T);
+}
+
+template <typename T>
+std::size_t capacity_bytes(const std::vector<std::vector<T>>& blocks) {
+  std::size_t bytes = blocks.capacity() * sizeof(std::vector<T>);
+  for (const auto& b : blocks) bytes += b.capacity() * sizeof(T);
+  return bytes;
+}
+
+template <typename... Vectors>
+std::size_t total_capacity_bytes(const Vectors&... v) {
+  return (capacity_bytes(v) + ...);
+}
+
+}  // namespace
+
+std::vector<MemoryUse> Simulation::memory_by_structure() const {
+  return {
+      {"bodies", total_capacity_bytes(body_id_, body_shape_, position_, velocity_, angular_momentum_,
+                                      angular_velocity_, orientation_, mass_, inverse_mass_, inverse_inertia_,
+                                      force_, torque_, body_first_sphere_, body_num_spheres_)},
+      {"spheres", total_capacity_bytes(sphere_body_, sphere_offset_, sphere_radius_, sphere_material_,
+                                       sphere_id_, sphere_position_, sphere_velocity_, sphere_force_,
+                                       sphere_torque_, sphere_position_at_build_)},
+      {"cell grid",
+       total_capacity_bytes(cell_start_, cell_spheres_, sphere_cell_, cell_triangle_start_, cell_triangles_)},
+      {"pair list", total_capacity_bytes(pair_start_, pair_a_, pair_b_, reverse_start_, pair_reverse_slot_)},
+      {"pair contact history", total_capacity_bytes(pair_tangential_spring_, pair_rolling_spring_)},
+      {"pair loads", total_capacity_bytes(pair_load_)},
+      {"history saved over a rebuild",
+       total_capacity_bytes(saved_start_, saved_partner_, saved_tangential_spring_, saved_rolling_spring_)},
+      {"pair list build buffers", total_capacity_bytes(block_pairs_b_, block_pairs_source_, reverse_fill_)},
+      {"clump pair groups",
+       total_capacity_bytes(pair_group_of_, pair_group_start_, pair_group_members_, pair_touch_normal_,
+                            group_low_, group_high_, group_count_, group_order_, body_wall_start_,
+                            body_wall_sphere_, body_wall_normal_)},
+      {"wall contacts",
+       total_capacity_bytes(wall_slots_, wall_slot_count_, wall_slot_start_, block_wall_slots_)},
+      {"wall candidates", total_capacity_bytes(candidate_start_, candidate_element_, block_candidates_)},
+      {"wall loads", total_capacity_bytes(wall_impulse_, wall_force_, element_wall_, element_triangle_)},
+  };
+}
+
 std::string Simulation::startup_report() const {
   std::ostringstream out;
   std::size_t triangles = 0;

@@ -23,8 +23,9 @@ struct GateBox {
   int gate = -1;
   std::unique_ptr<RainInserter> spheres, clumps;
 
-  explicit GateBox(bool with_clumps = true) {
-    sim = std::make_unique<Simulation>(testing::small_box_settings(2e-5, 0.1));
+  explicit GateBox(bool with_clumps = true,
+                   SimulationSettings settings = testing::small_box_settings(2e-5, 0.1)) {
+    sim = std::make_unique<Simulation>(settings);
     const int m = sim->add_material({"bean", 1200.0, 5e7, 0.138});
     const int w = sim->add_material(testing::acrylic());
     sim->set_interaction(m, m, {0.4, 0.3, 0.05});
@@ -108,6 +109,67 @@ TEST(Checkpoint, ARestoredSystemStepsOnBitwiseAsTheOriginal) {
     twin.advance(at, end_step);
     EXPECT_EQ(twin.state(), expected) << "saved at step " << at;
     EXPECT_EQ(original.state(), expected) << "saving changed the original (step " << at << ")";
+  }
+}
+
+SimulationSettings type_c_settings() {
+  SimulationSettings s = testing::small_box_settings(2e-5, 0.1);
+  s.rolling_resistance = RollingResistanceModel::epsd;
+  return s;
+}
+
+TEST(Checkpoint, TypeCRollingSpringsAreSavedAndAnotherRollingModelIsRefused) {
+  GateBox reference(true, type_c_settings());
+  reference.advance(0, 4000);
+  GateBox original(true, type_c_settings());
+  original.advance(0, 2500);
+  std::stringstream file;
+  original.save(file);
+  const std::string bytes = file.str();
+  GateBox twin(true, type_c_settings());
+  std::istringstream in(bytes);
+  twin.load(in);
+  twin.advance(2500, 4000);
+  EXPECT_EQ(twin.state(), reference.state());
+
+  GateBox type_a;  // the same system with type A rolling resistance
+  std::istringstream in_a(bytes);
+  try {
+    type_a.load(in_a);
+    FAIL() << "a checkpoint with type C rolling springs was loaded into a type A system";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("rolling resistance"), std::string::npos) << e.what();
+  }
+}
+
+// The contact histories carry over every rebuild of the neighbour lists by global id (the
+// tangential springs and, for type C, the rolling springs): a twin whose skin is a fifth as thick
+// rebuilds its lists about twice as often and follows the bitwise same trajectory. The cell grid is one
+// cell in both (a box smaller than a cell; the particles outside it are clamped into it) and
+// neither reorders its bodies, so that both list the touching pairs in the same order.
+TEST(NeighbourLists, TheContactHistoryCarriesOverEveryRebuild) {
+  for (const RollingResistanceModel rolling :
+       {RollingResistanceModel::constant_torque, RollingResistanceModel::epsd}) {
+    auto settings = [&](double skin_m) {
+      SimulationSettings s = testing::small_box_settings(2e-5, 0.001);
+      s.rolling_resistance = rolling;
+      s.skin_m = skin_m;
+      s.reorder_every_rebuilds = 0;
+      return s;
+    };
+    GateBox thick(true, settings(0.005)), thin(true, settings(0.001));
+    // To step 3000 the beans rain onto the closed gate and settle on it; then it slides away.
+    thick.advance(0, 3000);
+    thin.advance(0, 3000);
+    EXPECT_GT(thick.sim->neighbor_statistics().contacts, 20u) << to_string(rolling);
+    EXPECT_EQ(testing::dynamic_state(*thin.sim), testing::dynamic_state(*thick.sim)) << to_string(rolling);
+    thick.advance(3000, 4000);
+    thin.advance(3000, 4000);
+    const double rebuilds_thick = static_cast<double>(thick.sim->neighbor_statistics().rebuilds);
+    const double rebuilds_thin = static_cast<double>(thin.sim->neighbor_statistics().rebuilds);
+    // Every insertion rebuilds the lists in both (about 120 of them); the rest come from the skin.
+    EXPECT_GT(rebuilds_thin, 1.5 * rebuilds_thick) << to_string(rolling);
+    EXPECT_EQ(testing::dynamic_state(*thin.sim), testing::dynamic_state(*thick.sim)) << to_string(rolling);
   }
 }
 

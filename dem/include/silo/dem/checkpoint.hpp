@@ -43,7 +43,7 @@ inline constexpr bool is_checkpoint_bytes_v =
 class CheckpointWriter {
 public:
   // 2: wall contacts stored compact; 3: pair loads stored in the reverse index's order
-  static constexpr std::uint32_t format_version = 3;
+  static constexpr std::uint32_t format_version = 4;
 
   /// Writes the magic word and the format version.
   explicit CheckpointWriter(std::ostream& out);

@@ -61,6 +61,13 @@ struct WallContactSlot {
   double elastic_energy_J = 0.0;  ///< energy in the Hertz normal spring, (2/5) k_n delta^2
 };
 
+/// Bytes held by one group of the engine's arrays (their capacities): where the memory per
+/// particle goes.
+struct MemoryUse {
+  std::string structure;
+  std::size_t bytes = 0;
+};
+
 struct NeighborStatistics {
   std::uint64_t rebuilds = 0;
   std::uint64_t pairs = 0;  ///< sphere pairs in the current Verlet list
@@ -177,6 +184,9 @@ public:
   double rayleigh_fraction() const;
   /// One paragraph for the log: counts, time step against the Rayleigh step, skin, overlaps.
   std::string startup_report() const;
+  /// The engine's arrays by group (bodies, spheres, pair list, contact histories, ...), in bytes
+  /// of capacity: what the resident set per particle is made of, less the allocator's slack.
+  std::vector<MemoryUse> memory_by_structure() const;
   /// Largest overlap between two spheres of different bodies relative to the smaller radius.
   double max_relative_overlap() const;
 
@@ -218,6 +228,8 @@ private:
   void index_wall_slots();  // wall_slot_start_ from wall_slot_count_
 
   void check_time_step();
+  /// Whether the rolling resistance model keeps a spring per contact (type C).
+  bool rolling_has_spring() const { return settings_.rolling_resistance == RollingResistanceModel::epsd; }
   // checkpoint.cpp: what save_state and load_state move, in the stream's order
   template <typename Self, typename Io>
   static void transfer_state(Self& self, Io& io);
@@ -288,7 +300,11 @@ private:
   std::vector<std::uint32_t> pair_start_;  // num_spheres + 1
   std::vector<std::uint32_t> pair_b_;
   std::vector<std::uint32_t> pair_a_;
-  std::vector<ContactHistory> pair_history_;
+  // The contact history of each pair, one array per part so that a model without a rolling
+  // spring (types A and none) stores none: per pair 24 B instead of 48, the largest single share
+  // of the memory per bean (results/bench/README.md).
+  std::vector<Vec3> pair_tangential_spring_;  // ContactHistory::tangential_displacement
+  std::vector<Vec3> pair_rolling_spring_;     // ContactHistory::rolling_torque; empty without one
   // This step's force of each pair on sphere a and its torque on sphere b, side by side, stored in
   // the order of the reverse index (by b, then pair order): the pair loop scatters its writes, and
   // the gather of each sphere b reads its loads as one run (a's share is summed in the pair loop).
@@ -314,7 +330,7 @@ private:
   // History saved across a rebuild, keyed by sphere global ids (CSR by the smaller id).
   std::vector<std::uint32_t> saved_start_;
   std::vector<GlobalId> saved_partner_;
-  std::vector<ContactHistory> saved_history_;
+  std::vector<Vec3> saved_tangential_spring_, saved_rolling_spring_;
   // Per block of first spheres while the list is built: the second sphere of each pair found and
   // the slot of its saved history (~0u: none); and per block the wall candidates found.
   std::vector<std::vector<std::uint32_t>> block_pairs_b_, block_pairs_source_, block_candidates_;

@@ -15,6 +15,7 @@ namespace silo::dem {
 
 /// No rolling resistance: spheres roll freely.
 struct RollingNone {
+  static constexpr bool has_history = false;  ///< keeps no ContactHistory::rolling_torque
   static SILO_DEM_FORCE_INLINE Vec3 torque(const ContactKinematics&, double, double, double, ContactHistory&,
                                            double, double) {
     return Vec3::Zero();
@@ -28,6 +29,7 @@ struct RollingNone {
 /// one step, I_r |omega_r| / dt, which makes it act like a stiff damper near rest instead of
 /// chattering.
 struct RollingConstantTorque {
+  static constexpr bool has_history = false;
   static SILO_DEM_FORCE_INLINE Vec3 torque(const ContactKinematics& c, double mu_r, double normal_force_N,
                                            double /*normal_stiffness*/, ContactHistory& /*history*/,
                                            double dt, double /*damping_ratio*/) {
@@ -47,6 +49,7 @@ struct RollingConstantTorque {
 ///   k_r = 2.25 k_n mu_r^2 R*^2 (Ai et al. 2011, eq. 10; k_n the normal tangent stiffness),
 ///   M_d = -eta_r 2 sqrt(I_r k_r) omega_r while the spring is below its limit, 0 once mobilised.
 struct RollingEPSD {
+  static constexpr bool has_history = true;  ///< the elastic rolling torque carries over
   static SILO_DEM_FORCE_INLINE Vec3 torque(const ContactKinematics& c, double mu_r, double normal_force_N,
                                            double normal_stiffness, ContactHistory& history, double dt,
                                            double damping_ratio) {
