@@ -123,7 +123,7 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
   p.rest_time_s = proc.rest_time_s;
   p.gate = proc.gate == "vanish" ? dem::GateOpening::vanish : dem::GateOpening::slide;
   p.gate_speed_m_s = proc.gate_speed_m_s;
-  p.gate_travel_m = 1.5 * geo.orifice_diameter_m + 0.01;
+  p.gate_travel_m = gate_travel_m(geo);
   p.removal_z_m = removal_z;
   p.max_discharge_time_s = proc.max_discharge_time_s;
   p.jam_time_s = proc.jam_time_s;
@@ -592,10 +592,14 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   // end, which is not the engine's per-bean footprint).
   double resident_at_open_B = -1.0;
   std::size_t bodies_at_open = 0;
+  // And what the engine's own arrays hold then, by structure: the resident growth less the
+  // allocator's slack and whatever else grew.
+  std::vector<dem::MemoryUse> engine_at_open;
   observers.after_step = [&](const dem::Simulation& s, dem::DischargePhase phase) {
     if (phase == dem::DischargePhase::discharge && resident_at_open_B < 0.0) {
       resident_at_open_B = process_memory_B("VmRSS");
       bodies_at_open = s.num_bodies();
+      engine_at_open = s.memory_by_structure();
     }
     body_steps += static_cast<double>(s.num_bodies());
     most_bodies = std::max(most_bodies, s.num_bodies());
@@ -838,6 +842,17 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
         known_at_open
             ? nlohmann::json((resident_at_open_B - resident_at_start_B) / static_cast<double>(bodies_at_open))
             : nlohmann::json();
+    if (!engine_at_open.empty() && bodies_at_open > 0) {
+      nlohmann::json by_structure = nlohmann::json::object();
+      std::size_t total = 0;
+      for (const auto& m : engine_at_open) {
+        by_structure[m.structure] = m.bytes;
+        total += m.bytes;
+      }
+      memory["engine_arrays_at_open_B"] = by_structure;
+      memory["engine_arrays_per_particle_at_open_B"] =
+          static_cast<double>(total) / static_cast<double>(bodies_at_open);
+    }
     memory["note"] =
         std::string("peak resident set (VmHWM) less the resident set before the first step of ") +
         (resume ? "this run segment (resumed: the state was already loaded, so the growth is a lower bound)"

@@ -628,8 +628,9 @@ void declare_parameters(Schema& s, const WallCheckParameters& d) {
          "Largest distance, in m, of a DEM wall triangle's centroid from the shell's inner face before the "
          "two are refused as different silos.");
   s.selection("Mesh sensitivity", d.mesh_sensitivity ? "true" : "false", "true|false",
-              "Solve the governing load case again on a once-refined shell mesh and report the change of "
-              "its peak stress.");
+              "Solve the governing load case again on a coarser shell mesh (one global refinement "
+              "less, or about half the cells along the meridian and around) and report the change of its "
+              "peak stress.");
   s.leave();
 }
 
@@ -1111,6 +1112,15 @@ CaseParameters parse_deck(const std::string& text, const std::string& name,
 }
 
 }  // namespace
+
+double gate_travel_m(const geometry::SiloGeometry& geometry) {
+  return 1.5 * geometry.orifice_diameter_m + 0.01;
+}
+
+double gate_opening_duration_s(const CaseParameters& params) {
+  if (params.procedure.gate != "slide") return 0.0;
+  return gate_travel_m(silo_geometry(params)) / params.procedure.gate_speed_m_s;
+}
 
 geometry::SiloGeometry silo_geometry(const CaseParameters& params) {
   const auto& g = params.geometry;

@@ -412,7 +412,10 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
             "the same for the moment about the origin");
   check_row("vertical equilibrium of the fill", c["vertical_equilibrium_rel_error"],
             "|wall + gate vertical force + bean weight| / bean weight (" +
-                number(num(c["vertical_equilibrium"], "bean_weight_N")) + " N)");
+                number(num(c["vertical_equilibrium"], "bean_weight_N")) + " N); within 1 %: " +
+                (flag(c["vertical_equilibrium"], "within_1_percent")
+                     ? "yes"
+                     : "<b>no</b>: the fill's loads do not carry the beans"));
   check_row("mesh sensitivity", c["mesh_sensitivity_rel"],
             "|peak von Mises stress of " + html_escape(str(c, "mesh_sensitivity_case")) +
                 " on a coarser shell mesh - on this one| / on this one (" +
@@ -420,6 +423,22 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
   check_row("traction field", c["traction_field_resultant_rel_error"],
             "|integral of the L2-projected DEM traction (the VTU fields) - DEM wall force| / |DEM wall "
             "force|, largest over the DEM cases");
+  {
+    const nlohmann::json& g = c["gate_opening"];
+    const auto at = g.find("largest_triangle_traction_at");
+    const bool slid = count(g, "windows") > 0 && at != g.end() && at->is_object();
+    check_row(
+        "gate opening", slid ? g["largest_triangle_traction_Pa"] : nlohmann::json(),
+        slid ? "largest mean normal traction [Pa] on one wall triangle over one impulse window while the "
+               "sliding gate cleared the orifice (" +
+                   number(num(g, "start_s"), 4) + " to " + number(num(g, "end_s"), 4) + " s; " +
+                   html_escape(str(*at, "region")) + ", z = " + number(num(*at, "z_m"), 3) + " m), against " +
+                   number(num(g, "largest_triangle_traction_after_Pa"), 3) +
+                   " Pa after it. Left out of discharge-peak: a bean caught between the DEM's gate "
+                   "(prescribed motion, it never stalls) and the orifice rim is pressed without limit, so "
+                   "these are the gate model's loads, not the stored solid's"
+             : "the gate vanished at the opening: no gate travel");
+  }
   check_row("DEM wall to shell", c["largest_triangle_distance_m"],
             "largest distance of a DEM triangle's centroid from the shell's inner face [m]");
   const nlohmann::json& one = s["one_way_coupling"];

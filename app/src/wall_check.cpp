@@ -42,6 +42,48 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
+/// The wall loads while the sliding gate clears the orifice, against those after: the largest mean
+/// normal traction on one silo-wall triangle over one impulse window.
+struct GateOpeningLoads {
+  double start_s = 0.0, end_s = 0.0;  ///< the windows whose middle lies in the gate's travel
+  std::size_t windows = 0;
+  double largest_traction_Pa = 0.0;
+  geometry::WallLocation at{geometry::WallRegion::hopper, 0.0, 0.0};
+  double largest_traction_after_Pa = 0.0;  ///< over every window after the gate's travel
+};
+
+GateOpeningLoads gate_opening_loads(const coupling::WallLoadHistory& history, double open_s, double clear_s) {
+  GateOpeningLoads g;
+  const auto& windows = history.windows();
+  const auto& elements = history.elements();
+  const auto [first, last] = history.windows_centred_in(open_s, clear_s);
+  g.windows = last - first;
+  if (first < last) {
+    g.start_s = windows[first].start_s;
+    g.end_s = windows[last - 1].end_s;
+  }
+  for (std::size_t w = 0; w < windows.size(); ++w) {
+    const bool during = w >= first && w < last;
+    if (!during && windows[w].start_s < clear_s - 1e-9) continue;
+    for (std::size_t r = windows[w].first; r < windows[w].last; ++r) {
+      const coupling::WallElement& el = elements[history.row_element(r)];
+      if (el.region != 0 && el.region != 1) continue;
+      const double traction =
+          -(history.row_impulse_N_s(r) * el.normal) / (windows[w].duration_s() * el.area_m2);
+      if (!during) {
+        g.largest_traction_after_Pa = std::max(g.largest_traction_after_Pa, traction);
+      } else if (traction > g.largest_traction_Pa) {
+        g.largest_traction_Pa = traction;
+        double theta = std::atan2(el.centroid_m[1], el.centroid_m[0]) * 180.0 / M_PI;
+        if (theta < 0.0) theta += 360.0;
+        g.at = {el.region == 0 ? geometry::WallRegion::barrel : geometry::WallRegion::hopper,
+                el.centroid_m[2], theta};
+      }
+    }
+  }
+  return g;
+}
+
 /// The mean normal pressure (outwards) and downward wall shear of the DEM loads by bands of
 /// height: hopper and barrel each cut into equal bands of about `band_m`.
 std::vector<ProfileRow> dem_pressure_profile(const std::vector<coupling::WallElement>& elements,
@@ -228,10 +270,20 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
   unsigned int n_patches = 0;
   const std::vector<int> patches =
       coupling::wall_patches(history.elements(), geometry, check.envelope_patch_m, n_patches);
-  dem_cases.push_back(coupling::envelope_load_case(history, patches, n_patches, run.open_time_s,
-                                                   run.end_time_s, check.envelope_window_s));
+  // The envelope starts once the sliding gate has cleared the orifice. A bean caught between the
+  // gate and the orifice rim while it slides is pressed by a wall of prescribed motion: the DEM's
+  // gate never stalls and its beans never break, so the force on the rim grows with the overlap
+  // without limit (the 60 % / 60 mm full run: 7.7 MPa on one rim triangle over 0.1 s). Those loads
+  // are the gate model's, not the stored solid's; they are reported as a check of their own.
+  const double gate_clear_s = std::min(run.end_time_s, run.open_time_s + gate_opening_duration_s(params));
+  dem_cases.push_back(coupling::envelope_load_case(history, patches, n_patches, gate_clear_s, run.end_time_s,
+                                                   check.envelope_window_s));
   dem_cases.back().description += " (" + std::to_string(n_patches) + " patches of about " +
-                                  fixed(check.envelope_patch_m * 1e3, 0) + " mm)";
+                                  fixed(check.envelope_patch_m * 1e3, 0) + " mm; from " +
+                                  fixed(gate_clear_s, 3) + " s" + ", when the gate has cleared the orifice)";
+  // The gate's travel: the largest mean normal traction on one wall triangle over the windows in it,
+  // against the same over each window after it.
+  const GateOpeningLoads gate_loads = gate_opening_loads(history, run.open_time_s, gate_clear_s);
 
   // The code loads of the same beans.
   const SiloLoadParameters& deck_solid = params.silo_loads;
@@ -483,7 +535,8 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
       {"moment_conservation_rel_error", moment_error},
       {"vertical_equilibrium_rel_error", vertical_error},
       {"vertical_equilibrium",
-       {{"bean_weight_N", run.bed_weight_N},
+       {{"within_1_percent", vertical_error <= 0.01},
+        {"bean_weight_N", run.bed_weight_N},
         {"wall_vertical_force_N", wall_z_N},
         {"gate_vertical_force_N", gate_z_N}}},
       {"mesh_sensitivity_rel", mesh_sensitivity ? nlohmann::json(*mesh_sensitivity) : nlohmann::json()},
@@ -492,7 +545,20 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
        coarse_peak ? nlohmann::json(*coarse_peak) : nlohmann::json()},
       {"mesh_sensitivity_coarse_mesh", coarse_mesh},
       {"largest_triangle_distance_m", transfer.largest_distance_m()},
-      {"traction_field_resultant_rel_error", traction_error}};
+      {"traction_field_resultant_rel_error", traction_error},
+      {"gate_opening",
+       {{"start_s", gate_loads.start_s},
+        {"end_s", gate_loads.end_s},
+        {"windows", gate_loads.windows},
+        {"largest_triangle_traction_Pa", gate_loads.largest_traction_Pa},
+        {"largest_triangle_traction_at", location_json(gate_loads.at)},
+        {"largest_triangle_traction_after_Pa", gate_loads.largest_traction_after_Pa},
+        {"note",
+         "the largest mean normal traction on one silo-wall triangle over one impulse window while "
+         "the sliding gate clears the orifice, and over every window after it. The gate's travel is "
+         "left out of discharge-peak: a bean caught between the DEM's gate (prescribed motion, "
+         "never stalls) and the orifice rim is pressed without limit, so those loads are the "
+         "gate model's, not the stored solid's"}}}};
   summary["one_way_coupling"] = {
       {"load_case", worst_case},
       {"largest_wall_deflection_m", deflection},
@@ -604,6 +670,13 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
   std::printf("silo check: force kept to %.1e, vertical equilibrium of the fill %.2e, mesh sensitivity %s\n",
               force_error, vertical_error,
               mesh_sensitivity ? fixed(*mesh_sensitivity, 4).c_str() : "not computed");
+  if (gate_loads.windows > 0)
+    std::printf(
+        "silo check: while the gate slid (%.3f-%.3f s, left out of discharge-peak) the largest triangle "
+        "traction was %.3g Pa (%s z = %.3f m); %.3g Pa after it\n",
+        gate_loads.start_s, gate_loads.end_s, gate_loads.largest_traction_Pa,
+        gate_loads.at.region == geometry::WallRegion::barrel ? "barrel" : "hopper", gate_loads.at.z_m,
+        gate_loads.largest_traction_after_Pa);
   std::printf("silo check: report %s\n", (report_dir / "index.html").string().c_str());
   return 0;
 }

@@ -546,7 +546,18 @@ TEST_F(SiloCli, RunGoesFromTheDischargeToAVerdictAndAReport) {
   EXPECT_LT(checks["force_conservation_rel_error"].get<double>(), 1e-12);
   EXPECT_LT(checks["moment_conservation_rel_error"].get<double>(), 1e-12);
   EXPECT_LT(checks["vertical_equilibrium_rel_error"].get<double>(), 0.01) << checks.dump();
+  EXPECT_TRUE(checks["vertical_equilibrium"]["within_1_percent"].get<bool>()) << checks.dump();
   EXPECT_TRUE(checks["mesh_sensitivity_rel"].is_number());
+  // The envelope starts once the sliding gate has cleared the orifice; the loads of its travel are
+  // reported on their own.
+  const nlohmann::json& gate = checks["gate_opening"];
+  ASSERT_TRUE(gate["windows"].is_number()) << checks.dump();
+  EXPECT_GE(gate["windows"].get<double>(), 1.0) << gate.dump();
+  EXPECT_NEAR(gate["start_s"].get<double>(), s["dem"]["open_time_s"].get<double>(), 1e-9) << gate.dump();
+  EXPECT_GE(s["load_cases"]["discharge-peak"]["window_start_s"].get<double>(),
+            gate["end_s"].get<double>() - 1e-9)
+      << gate.dump();
+  EXPECT_TRUE(gate["largest_triangle_traction_Pa"].is_number()) << gate.dump();
   // The ParaView traction field integrates to the DEM loads it shows.
   EXPECT_LT(checks["traction_field_resultant_rel_error"].get<double>(), 1e-9) << checks.dump();
   // The wall where the pressure peaks is rated on its own: the peak sensor's band, never worse than

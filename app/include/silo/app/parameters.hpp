@@ -196,6 +196,14 @@ CaseParameters parse_case_text(const std::string& text, const std::string& name)
 /// convention).
 geometry::SiloGeometry silo_geometry(const CaseParameters& params);
 
+/// How far the sliding gate travels from the opening until the orifice is wholly open (m): one and
+/// a half orifice diameters and 1 cm.
+double gate_travel_m(const geometry::SiloGeometry& geometry);
+
+/// Seconds from the opening until the gate has cleared the orifice: its travel at its speed for a
+/// sliding gate, 0 for one that vanishes.
+double gate_opening_duration_s(const CaseParameters& params);
+
 /// Writes the full documented template (every entry, its default, pattern and documentation),
 /// in declaration order after a short comment header; it parses back to the defaults.
 void print_parameter_template(std::ostream& out);
