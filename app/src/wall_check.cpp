@@ -52,7 +52,8 @@ struct GateOpeningLoads {
   double largest_traction_after_Pa = 0.0;  ///< over every window after the gate's travel
 };
 
-GateOpeningLoads gate_opening_loads(const coupling::WallLoadHistory& history, double open_s, double clear_s) {
+GateOpeningLoads gate_opening_loads(const coupling::WallLoadHistory& history,
+                                    const geometry::SiloGeometry& geometry, double open_s, double clear_s) {
   GateOpeningLoads g;
   const auto& windows = history.windows();
   const auto& elements = history.elements();
@@ -74,10 +75,8 @@ GateOpeningLoads gate_opening_loads(const coupling::WallLoadHistory& history, do
         g.largest_traction_after_Pa = std::max(g.largest_traction_after_Pa, traction);
       } else if (traction > g.largest_traction_Pa) {
         g.largest_traction_Pa = traction;
-        double theta = std::atan2(el.centroid_m[1], el.centroid_m[0]) * 180.0 / M_PI;
-        if (theta < 0.0) theta += 360.0;
-        g.at = {el.region == 0 ? geometry::WallRegion::barrel : geometry::WallRegion::hopper,
-                el.centroid_m[2], theta};
+        g.at = geometry::locate_on_wall(
+            geometry, Eigen::Vector3d(el.centroid_m[0], el.centroid_m[1], el.centroid_m[2]));
       }
     }
   }
@@ -283,7 +282,7 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
                                   fixed(gate_clear_s, 3) + " s" + ", when the gate has cleared the orifice)";
   // The gate's travel: the largest mean normal traction on one wall triangle over the windows in it,
   // against the same over each window after it.
-  const GateOpeningLoads gate_loads = gate_opening_loads(history, run.open_time_s, gate_clear_s);
+  const GateOpeningLoads gate_loads = gate_opening_loads(history, geometry, run.open_time_s, gate_clear_s);
 
   // The code loads of the same beans.
   const SiloLoadParameters& deck_solid = params.silo_loads;
