@@ -157,6 +157,7 @@ struct Options {
   int setup_threads = 0;          ///< 0: the largest of `threads`
   double lattice_spacing = 1.1;   ///< bed lattice spacing, in bean diameters
   double lattice_jitter = 0.045;  ///< bed lattice jitter amplitude, in bean diameters
+  double skin_fraction = 0.4;     ///< Verlet skin, in bean diameters (the deck's default)
 };
 
 const char* usage_text =
@@ -175,6 +176,8 @@ const char* usage_text =
     "  --lattice-spacing F, --lattice-jitter F\n"
     "                     the bed's starting lattice, in bean diameters (default 1.1 and 0.045;\n"
     "                     spacing - 2 jitter must exceed 1)\n"
+    "  --skin F           the Verlet skin in bean diameters (default 0.4, as LIGGGHTS's deck of\n"
+    "                     bench/liggghts); the physics is the same, the work per step is not\n"
     "  --help             this text\n";
 
 [[noreturn]] void usage_error(const std::string& message) {
@@ -251,6 +254,13 @@ Options parse_options(int argc, char** argv) {
       const double f = std::strtod(v.c_str(), &end);
       if (v.empty() || *end != '\0' || !std::isfinite(f) || f < 0.0) usage_error(a + " needs a number >= 0");
       (a == "--lattice-spacing" ? o.lattice_spacing : o.lattice_jitter) = f;
+    } else if (a == "--skin") {
+      const std::string v = value();
+      char* end = nullptr;
+      const double f = std::strtod(v.c_str(), &end);
+      if (v.empty() || *end != '\0' || !std::isfinite(f) || !(f > 0.0) || f > 2.0)
+        usage_error("--skin needs a number in (0, 2] (bean diameters)");
+      o.skin_fraction = f;
     } else if (a == "--quick") {
       o.quick = true;
     } else {
@@ -617,7 +627,8 @@ void print_table(const std::vector<Measurement>& all) {
 
 int main(int argc, char** argv) {
   const Options o = parse_options(argc, argv);
-  const ReferenceCase rc;
+  ReferenceCase rc;
+  rc.skin_fraction = o.skin_fraction;
   std::cout << "dem_throughput: silo DEM throughput benchmark\n";
   std::cout << "case: 12 % soybeans as single spheres d = " << rc.bean_diameter_m * 1e3 << " mm, density "
             << rc.bean_density_kg_m3 << " kg/m3, E reduced to " << format_g(rc.bean_youngs_reduced_Pa, 3)
@@ -634,7 +645,7 @@ int main(int argc, char** argv) {
             << ", compiler " << __VERSION__ << ", OpenMP " << _OPENMP << ", " << omp_get_num_procs()
             << " processors available\n";
   std::cout << "options: beans=" << o.beans << " silo_beans=" << o.silo_beans << " steps=" << o.steps
-            << " threads=";
+            << " skin=" << o.skin_fraction << "d threads=";
   for (std::size_t i = 0; i < o.threads.size(); ++i) std::cout << (i ? "," : "") << o.threads[i];
   std::cout << " workload="
             << (o.run_bed && o.run_silo ? "all"
