@@ -199,6 +199,14 @@ std::uint64_t parse_count(const std::string& option, const std::string& text) {
   return v;
 }
 
+/// A finite number, the whole of `text`, or the usage error `refusal`.
+double parse_real(const std::string& text, const std::string& refusal) {
+  char* end = nullptr;
+  const double f = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(f)) usage_error(refusal);
+  return f;
+}
+
 Options parse_options(int argc, char** argv) {
   Options o;
   bool beans_set = false, silo_set = false, steps_set = false;
@@ -249,17 +257,13 @@ Options parse_options(int argc, char** argv) {
       if (t > 1024) usage_error("--setup-threads: too many");
       o.setup_threads = static_cast<int>(t);
     } else if (a == "--lattice-spacing" || a == "--lattice-jitter") {
-      const std::string v = value();
-      char* end = nullptr;
-      const double f = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(f) || f < 0.0) usage_error(a + " needs a number >= 0");
+      const double f = parse_real(value(), a + " needs a number >= 0");
+      if (f < 0.0) usage_error(a + " needs a number >= 0");
       (a == "--lattice-spacing" ? o.lattice_spacing : o.lattice_jitter) = f;
     } else if (a == "--skin") {
-      const std::string v = value();
-      char* end = nullptr;
-      const double f = std::strtod(v.c_str(), &end);
-      if (v.empty() || *end != '\0' || !std::isfinite(f) || !(f > 0.0) || f > 2.0)
-        usage_error("--skin needs a number in (0, 2] (bean diameters)");
+      const std::string refusal = "--skin needs a number in (0, 2] (bean diameters)";
+      const double f = parse_real(value(), refusal);
+      if (!(f > 0.0) || f > 2.0) usage_error(refusal);
       o.skin_fraction = f;
     } else if (a == "--quick") {
       o.quick = true;

@@ -38,20 +38,18 @@ void Simulation::drift(double dt) {
       angular_velocity_[b] = orientation_[b] * inverse_inertia_[b].cwiseProduct(l_body);
     }
     const std::uint32_t first = body_first_sphere_[b];
-    if (body_num_spheres_[b] == 1 && sphere_offset_[first].isZero(0.0)) {
-      // A single sphere at its body's centre: no lever arm to rotate (the general branch below
-      // gives the same numbers, adding zeros, at the cost of a quaternion rotation).
-      sphere_position_[first] = position_[b];
-      sphere_velocity_[first] = velocity_[b];
-      max_displacement_sq = std::max(
-          max_displacement_sq, (sphere_position_[first] - sphere_position_at_build_[first]).squaredNorm());
-      continue;
-    }
     const std::uint32_t end = first + body_num_spheres_[b];
     for (std::uint32_t s = first; s < end; ++s) {
-      const Vec3 arm = orientation_[b] * sphere_offset_[s];
-      sphere_position_[s] = position_[b] + arm;
-      sphere_velocity_[s] = velocity_[b] + angular_velocity_[b].cross(arm);
+      if (sphere_offset_[s].isZero(0.0)) {
+        // A sphere at its body's centre (every single-sphere bean): no lever arm to rotate; the
+        // rotation would give the same numbers, adding zeros, at the cost of a quaternion product.
+        sphere_position_[s] = position_[b];
+        sphere_velocity_[s] = velocity_[b];
+      } else {
+        const Vec3 arm = orientation_[b] * sphere_offset_[s];
+        sphere_position_[s] = position_[b] + arm;
+        sphere_velocity_[s] = velocity_[b] + angular_velocity_[b].cross(arm);
+      }
       max_displacement_sq =
           std::max(max_displacement_sq, (sphere_position_[s] - sphere_position_at_build_[s]).squaredNorm());
     }
