@@ -26,7 +26,9 @@ add_library(silo_app STATIC
   src/particle_vtk_writer.cpp
   src/dem_driver.cpp
   src/fem_driver.cpp
+  src/figures.cpp
   src/report.cpp
+  src/validate.cpp
   src/shell_outputs.cpp
   src/wall_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_case.cpp
@@ -40,4 +42,6 @@ vtk_module_autoinit(TARGETS silo_app MODULES VTK::CommonCore VTK::CommonDataMode
 
 add_executable(silo src/main.cpp)
 target_link_libraries(silo PRIVATE silo_app silo_dealii CLI11::CLI11 silo_warnings)
+# `silo validate` finds its default validation set and measured outcomes in the source tree.
+target_compile_definitions(silo PRIVATE SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 set_target_properties(silo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -4,6 +4,7 @@
 #include "silo/app/fem_driver.hpp"
 #include "silo/app/output_directory.hpp"
 #include "silo/app/parameters.hpp"
+#include "silo/app/validate.hpp"
 #include "silo/app/version.hpp"
 #include "silo/app/wall_check.hpp"
 #include "silo/coupling/dem_output.hpp"
@@ -12,10 +13,12 @@
 #include <deal.II/base/mpi.h>
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
+#include <thread>
 
 int main(int argc, char** argv) {
   CLI::App app{"silo: coupled DEM-FEM silo wall stress analysis"};
@@ -50,6 +53,11 @@ int main(int argc, char** argv) {
   dem_cmd
       ->add_option("--seed", seed_override,
                    "Seed of the fill's random insertion, replacing the deck's Run/Seed (for ensembles)")
+      ->check(CLI::PositiveNumber);
+  unsigned int threads_override = 0;
+  dem_cmd
+      ->add_option("--threads", threads_override,
+                   "OpenMP threads, replacing the deck's Run/Threads (silo validate runs each seed on one)")
       ->check(CLI::PositiveNumber);
 
   auto* fem_cmd = app.add_subcommand(
@@ -104,6 +112,44 @@ int main(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   check_cmd->add_flag("--force", check_force, "Replace the outputs of an earlier check");
 
+  auto* validate_cmd = app.add_subcommand(
+      "validate",
+      "The study's conditions, several seeds each, against its measured outcomes: the validation table, "
+      "the parity plot, the mass profiles, the MFI table and predictions.csv");
+  silo::app::ValidateOptions validate;
+  std::string validate_out, validate_cases, validate_measured;
+  bool validate_quick = false;
+  validate_cmd->add_option("--out,-o", validate_out, "Output folder (created; must be empty unless --force)")
+      ->required();
+  validate_cmd->add_flag(
+      "--quick", validate_quick,
+      "The reduced validation set for CI (cases/validation/quick: small charges, two seeds)");
+  validate_cmd
+      ->add_option("--cases", validate_cases,
+                   "Folder of the validation set's decks, one per condition (default: the source tree's "
+                   "cases/validation)")
+      ->check(CLI::ExistingDirectory)
+      ->excludes("--quick");
+  validate_cmd
+      ->add_option(
+          "--measured", validate_measured,
+          "The measured outcomes (default: the source tree's cases/data/paper_calibration_outcomes.csv)")
+      ->check(CLI::ExistingFile);
+  unsigned int validate_seeds = 0;
+  validate_cmd->add_option("--seeds", validate_seeds, "Seeds per condition, 1..N (default 3; 2 with --quick)")
+      ->check(CLI::Range(1, 100));
+  unsigned int validate_jobs = 0;
+  validate_cmd->add_option("--jobs", validate_jobs, "Runs at a time (default: the number of cores)")
+      ->check(CLI::Range(1, 256));
+  validate_cmd->add_option("--threads", validate.threads_per_run, "OpenMP threads of each run (default 1)")
+      ->check(CLI::Range(1, 256));
+  validate_cmd->add_flag("--force", validate.force,
+                         "Write into a non-empty output folder, redoing every run");
+  validate_cmd
+      ->add_flag("--resume", validate.resume,
+                 "Keep the runs of an interrupted validate in --out that finished, run the others")
+      ->excludes("--force");
+
   CLI11_PARSE(app, argc, argv);
 
   std::ostringstream command;
@@ -122,6 +168,10 @@ int main(int argc, char** argv) {
       if (dem_cmd->count("--seed") > 0) {
         params.run.seed = seed_override;
         params.as_parsed["Run"]["Seed"] = std::to_string(seed_override);  // as the deck would hold it
+      }
+      if (dem_cmd->count("--threads") > 0) {
+        params.run.threads = threads_override;
+        params.as_parsed["Run"]["Threads"] = std::to_string(threads_override);
       }
       silo::app::DemRunOptions options;
       options.output_directory = out_dir;
@@ -185,6 +235,21 @@ int main(int argc, char** argv) {
       check.quick_preset = recorded.procedure.fill_count > 0;
       return silo::app::run_wall_check(params, check);
     }
+    if (validate_cmd->parsed()) {
+      const std::filesystem::path source(SILO_SOURCE_DIR);
+      validate.output_directory = validate_out;
+      validate.cases_directory = !validate_cases.empty() ? std::filesystem::path(validate_cases)
+                                 : validate_quick        ? source / "cases" / "validation" / "quick"
+                                                         : source / "cases" / "validation";
+      validate.measured_file = !validate_measured.empty()
+                                   ? std::filesystem::path(validate_measured)
+                                   : source / "cases" / "data" / "paper_calibration_outcomes.csv";
+      validate.seeds = validate_seeds ? validate_seeds : validate_quick ? 2u : 3u;
+      validate.jobs = validate_jobs ? validate_jobs : std::max(1u, std::thread::hardware_concurrency());
+      validate.executable = std::filesystem::read_symlink("/proc/self/exe");
+      validate.command_line = command.str();
+      return silo::app::run_validation(validate);
+    }
     std::cout << app.help();
     return 0;
   } catch (const silo::app::InputError& e) {
@@ -194,6 +259,9 @@ int main(int argc, char** argv) {
     std::cerr << "silo: error: " << e.what() << "\n";
     return 2;
   } catch (const silo::coupling::DemOutputError& e) {
+    std::cerr << "silo: error: " << e.what() << "\n";
+    return 2;
+  } catch (const silo::app::MeasuredOutcomeError& e) {
     std::cerr << "silo: error: " << e.what() << "\n";
     return 2;
   } catch (const silo::app::OutputDirectoryError& e) {

@@ -1,12 +1,12 @@
 #include "silo/app/report.hpp"
 
 #include "silo/app/atomic_file.hpp"
+#include "silo/app/figures.hpp"
 #include "silo/app/shell_outputs.hpp"
 #include "silo/geometry/silo_geometry.hpp"
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <iomanip>
 #include <sstream>
@@ -21,13 +21,6 @@ std::string number(double v, int digits = 4) {
   if (!std::isfinite(v)) return "&ndash;";
   std::ostringstream s;
   s << std::setprecision(digits) << v;
-  return s.str();
-}
-
-std::string read_file(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream s;
-  s << in.rdbuf();
   return s.str();
 }
 
@@ -49,34 +42,6 @@ long count(const nlohmann::json& j, const char* key) {
   const auto it = j.find(key);
   return it != j.end() && it->is_number() ? it->get<long>() : 0;
 }
-
-/// gnuplot on the PATH.
-bool have_gnuplot() { return std::system("command -v gnuplot > /dev/null 2>&1") == 0; }
-
-std::string quoted_path(const fs::path& p) {
-  std::string s = p.string();
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-/// Runs a gnuplot script that writes `svg`; returns the SVG text (empty on failure, with the
-/// reason in `error`).
-std::string draw(const fs::path& script, const fs::path& svg, std::string& error) {
-  const fs::path log = script.string() + ".log";
-  const std::string command = "gnuplot " + quoted_path(script) + " > " + quoted_path(log) + " 2>&1";
-  if (std::system(command.c_str()) != 0 || !fs::exists(svg)) {
-    error = "gnuplot failed on " + script.filename().string() + ": " + read_file(log);
-    return {};
-  }
-  std::string text = read_file(svg);
-  // Inline SVG: drop the XML prolog and the DOCTYPE.
-  const std::size_t start = text.find("<svg");
-  return start == std::string::npos ? std::string() : text.substr(start);
-}
-
-const char* terminal =
-    "set terminal svg size 760,420 dynamic enhanced font 'sans,12' background rgb 'white'\n";
 
 }  // namespace
 
@@ -112,34 +77,11 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
   const double z_t = silo_geometry(*in.params).transition_z_m();
 
   // ---- the figures ----
-  struct Figure {
-    std::string id, caption, svg, error;
-  };
   std::vector<Figure> figures;
-  const bool gnuplot = have_gnuplot();
+  FigureDrawer drawer(plots);
   const auto figure = [&](const std::string& id, const std::string& caption, const std::string& data_text,
                           const std::string& script_body) {
-    Figure f{id, caption, {}, {}};
-    const fs::path data = fs::absolute(plots / (id + ".dat"));
-    const fs::path svg = fs::absolute(plots / (id + ".svg"));
-    const fs::path script = fs::absolute(plots / (id + ".gp"));
-    write_atomically(data, [&](std::ostream& o) { o << data_text; });
-    write_atomically(script, [&](std::ostream& o) {
-      o << terminal << "set output " << quoted_path(svg)
-        << "\nset datafile separator ','\nset grid\nset key outside right top\n"
-        << "data = " << quoted_path(data) << "\n"
-        << script_body;
-    });
-    if (gnuplot) {
-      f.svg = draw(script, svg, f.error);
-      if (!f.svg.empty()) ++outcome.plots;
-    } else {
-      f.error =
-          "gnuplot is not installed (Debian package gnuplot-nox; scripts/install-deps.sh installs it): the "
-          "figure's data and script are in plots/" +
-          id + ".dat and .gp";
-    }
-    figures.push_back(f);
+    figures.push_back(drawer.draw(id, caption, data_text, script_body));
   };
 
   {  // The mass profile.
@@ -467,6 +409,7 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
        "href=\"../dem/wall_sensors.csv\">dem/wall_sensors.csv</a>, "
        "<a href=\"../dem/wall_loads.csv\">dem/wall_loads.csv</a></li>\n</ul>\n</body>\n</html>\n";
 
+  outcome.plots = drawer.drawn();
   outcome.page = directory / "index.html";
   write_atomically(outcome.page, [&](std::ostream& o) { o << h.str(); });
   return outcome;

@@ -3,6 +3,8 @@
 the quick preset soy12_d40_quick.prm, from cases/data/soybean_properties.csv (the study's Tables 1-2).
 
 Run from anywhere: python3 cases/paper/make_decks.py  (rewrites the decks next to this file).
+python3 cases/paper/make_decks.py --validation writes the validation set instead (cases/validation/:
+the same conditions with the parameters of cases/validation/parameters.csv).
 Every choice the study did not measure is written into the deck with its source or reasoning."""
 import csv
 import math
@@ -28,9 +30,35 @@ def properties():
     return {int(r["moisture_pct"]): r for r in rows}
 
 
-def deck(m, orifice_mm, row, quick=False):
+def bean_volume_m3(m, row):
+    """The model bean's volume: a sphere of d_mean, or the union of the three-sphere clump (spheres of
+    diameter sqrt(W T), the outer centres (L - d) / 2 from the middle one), as dem/src/shape.cpp builds it.
+    The union by inclusion-exclusion: the lens the two outer spheres share lies inside the middle one."""
+    mm = lambda key: float(row[key]) * 1e-3  # noqa: E731
+    if m < 40:
+        return math.pi / 6.0 * mm("d_mean_mm") ** 3
+    d = math.sqrt(mm("width_mm") * mm("thickness_mm"))
+    r, a = 0.5 * d, 0.5 * (mm("length_mm") - d)
+    lens = math.pi * (4 * r + a) * (2 * r - a) ** 2 / 12.0 if a < 2 * r else 0.0  # two spheres' overlap
+    return 3 * (4.0 / 3.0) * math.pi * r ** 3 - 2 * lens
+
+
+def derived_density_kg_m3(m, props):
+    """The bean density by seed mass and dry-matter conservation during soaking: a 12 % bean of the
+    kernel density DENSITY_KG_M3 and the d_mean sphere's volume holds a dry mass that soaking keeps, so
+    a bean of moisture m (wet basis) weighs m_12 (1 - 0.12) / (1 - m); the model bean (bean_volume_m3)
+    carries that mass. The 12 % density itself is an assumption (a typical soybean kernel)."""
+    m12 = DENSITY_KG_M3 * bean_volume_m3(12, props[12])
+    return m12 * (1.0 - 0.12) / (1.0 - m / 100.0) / bean_volume_m3(m, props[m])
+
+
+def deck(m, orifice_mm, row, quick=False, calibrated=None, fill_count=None):
+    """One condition's deck. `calibrated`: the validation set's parameter row (density, bean-on-bean
+    friction and rolling friction, with the notes that say where they come from) instead of the
+    literature values; `fill_count`: a reduced charge of that many beans (the quick preset: 1500)."""
     mm = lambda key: float(row[key]) * 1e-3  # noqa: E731  (lengths are in mm in the table)
     clump = m >= 40
+    fill_count = 1500 if quick and fill_count is None else fill_count
     youngs = float(row["youngs_MPa"]) * 1e6
     reduced = 5e7 if youngs > 5e7 else 0.0
     name = f"soy{m}_d{orifice_mm}" + ("_quick" if quick else "")
@@ -53,6 +81,7 @@ def deck(m, orifice_mm, row, quick=False):
     # as measured, have a Rayleigh time twice as long, and their 44,000 spheres (soy40_d60) make them
     # the costliest decks: they step at 4e-5 s.
     bean_radius = 0.5 * (math.sqrt(mm("width_mm") * mm("thickness_mm")) if clump else mm("d_mean_mm"))
+    # (the paper decks' density: the time step does not change with the validation set's density)
     t_rayleigh = rayleigh_time_s(bean_radius, DENSITY_KG_M3, reduced or youngs, float(row["poisson"]))
     steps = math.floor(MAX_RAYLEIGH_SHARE * t_rayleigh / STEP_QUANTUM_S + 1e-9)
     if steps < 1:
@@ -66,20 +95,40 @@ def deck(m, orifice_mm, row, quick=False):
         "  # 2000 beans, 3 seeds each): the flow rate 1.8 % lower at 4e-5 than at 2e-5 (1.5 seed standard\n"
         "  # deviations), sensor B at rest 1.5 higher; the discharge time and sensor A within the scatter.\n"
         if time_step == "4e-5" else "")  # what run-timestep-check measured, for the step it measured
-    fill = ("  # Quick preset: 1500 beans (about 0.46 kg) instead of the study's 7 kg, so a run takes about a\n"
-            "  # minute on a 2-core machine; Fill mass is then not used.\n"
-            "  set Fill count             = 1500\n"
+    fill = (("  # Quick preset: 1500 beans (about 0.46 kg) instead of the study's 7 kg, so a run takes about a\n"
+             "  # minute on a 2-core machine; Fill mass is then not used.\n" if quick and fill_count == 1500 else
+             f"  # A reduced charge of {fill_count} beans instead of the study's 7 kg (see cases/validation/README.md);\n"
+             "  # Fill mass, the study's charge, is then not used.\n") +
+            f"  set Fill count             = {fill_count}\n"
             "  set Fill mass              = 7\n"
-            "  set Insertion rate         = 3000\n") if quick else (
+            "  set Insertion rate         = 3000\n") if fill_count else (
             "  # The study's charge: about 7 kg of beans, poured at 4000 beans per second.\n"
             "  set Fill count             = 0\n"
             "  set Fill mass              = 7\n"
             "  set Insertion rate         = 4000\n")
-    max_discharge = 20 if quick else 120
-    return f"""# The study's {m} % moisture / {orifice_mm} mm orifice condition{' (quick preset: reduced charge)' if quick else ''}.
+    max_discharge = 20 if fill_count else 120
+    snapshots = 0.1 if quick else 0 if calibrated else 0.5  # the validation set's runs keep no snapshots
+    density, friction, rolling = DENSITY_KG_M3, 0.45, 0.05
+    density_note = ("# Density: NOT measured by the study. 1200 kg/m3 (a typical soybean kernel) at every moisture: an\n"
+                    "  # assumption; it sets the bean mass, so the discharged mass scales with it.")
+    friction_note = ("# NOT measured by the study: bean-on-bean sliding and rolling friction. 0.45 and 0.05 are the\n"
+                     "  # single-sphere soybean calibration of Boac, Casada, Maghirang and Harner (Trans. ASABE 53(4),\n"
+                     "  # 1201, 2010: bulk density and angle of repose of dry beans); kept at every moisture for want of a\n"
+                     "  # wet-bean value. The first thing a calibration against the 12 % and 60 % outcomes would move.")
+    generator = "cases/paper/make_decks.py"
+    title = " (quick preset: reduced charge)" if quick else ""
+    if calibrated:
+        density, friction, rolling = calibrated["density_kg_m3"], calibrated["pp_friction"], calibrated["pp_rolling_friction"]
+        density_note = ("# Density: not measured by the study; the validation procedure's (cases/validation/README.md):\n"
+                        f"  # {calibrated['density_source']}.")
+        friction_note = ("# Bean-on-bean sliding and rolling friction: not measured by the study; the validation\n"
+                         f"  # procedure's (cases/validation/README.md): {calibrated['friction_source']}.")
+        generator = "cases/paper/make_decks.py --validation"
+        title = " (validation set" + (f", reduced charge of {fill_count} beans)" if fill_count else ")")
+    return f"""# The study's {m} % moisture / {orifice_mm} mm orifice condition{title}.
 #
 # Processes 2022, 10(12), 2622 (shared/BRIEF.md). Measured bean properties: the {m} % row of
-# cases/data/soybean_properties.csv. Written by cases/paper/make_decks.py: edit that, not this file.
+# cases/data/soybean_properties.csv. Written by {generator}: edit that, not this file.
 # Units are SI (m, kg, s, Pa) unless an entry says otherwise (angles in deg, moisture in %).
 
 subsection Run
@@ -115,9 +164,8 @@ subsection Bean
   # Plate compression, {m} % row: E = {row['youngs_MPa']} MPa (sd {row['youngs_sd']}), Poisson {row['poisson']} (sd {row['poisson_sd']}).
   set Young's modulus  = {youngs:.6g}
   set Poisson's ratio  = {row['poisson']}
-  # Density: NOT measured by the study. 1200 kg/m3 (a typical soybean kernel) at every moisture: an
-  # assumption; it sets the bean mass, so the discharged mass scales with it.
-  set Density          = {DENSITY_KG_M3}
+  {density_note}
+  set Density          = {density:.6g}
 end
 
 subsection Wall material
@@ -130,12 +178,9 @@ end
 subsection Particle-particle
   # Restitution: the study's pendulum value for bean on bean, {m} % row: {row['cor_pp']} (sd {row['cor_pp_sd']}).
   set Restitution      = {row['cor_pp']}
-  # NOT measured by the study: bean-on-bean sliding and rolling friction. 0.45 and 0.05 are the
-  # single-sphere soybean calibration of Boac, Casada, Maghirang and Harner (Trans. ASABE 53(4),
-  # 1201, 2010: bulk density and angle of repose of dry beans); kept at every moisture for want of a
-  # wet-bean value. The first thing a calibration against the 12 % and 60 % outcomes would move.
-  set Friction         = 0.45
-  set Rolling friction = 0.05
+  {friction_note}
+  set Friction         = {friction:.6g}
+  set Rolling friction = {rolling:.6g}
 end
 
 subsection Particle-wall
@@ -175,7 +220,7 @@ subsection Procedure
 end
 
 subsection Output
-  set Snapshot interval  = {0.1 if quick else 0.5}
+  set Snapshot interval  = {snapshots}
   set Load cell interval = 0.01
   set Sensor interval    = 0.01
   set Wall load window   = 0.1
@@ -202,7 +247,48 @@ def decks():
     return out
 
 
+VALIDATION = HERE.parent / "validation"
+REDUCED_FILL_COUNT = 1500  # the validation set's reduced charges (flow rates: cases/validation/README.md)
+QUICK_FILL_COUNT = 200     # `silo validate --quick` (CI): a smoke test of the procedure, not a result
+
+
+def validation_parameters():
+    """moisture -> the validation set's parameter row (cases/validation/parameters.csv)."""
+    with open(VALIDATION / "parameters.csv") as f:
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
+    out = {}
+    for r in rows:
+        out[int(r["moisture_pct"])] = {
+            "density_kg_m3": float(r["density_kg_m3"]), "pp_friction": float(r["pp_friction"]),
+            "pp_rolling_friction": float(r["pp_rolling_friction"]),
+            "density_source": r["density_source"], "friction_source": r["friction_source"]}
+    return out
+
+
+def validation_decks():
+    """path relative to cases/validation -> text: the twelve conditions with the calibrated parameters,
+    as full 7 kg charges, reduced charges (reduced/) and the CI's tiny ones (quick/)."""
+    props, cal = properties(), validation_parameters()
+    out = {}
+    for m in (12, 20, 40, 60):
+        for o in (40, 50, 60):
+            out[f"soy{m}_d{o}.prm"] = deck(m, o, props[m], calibrated=cal[m])
+            out[f"reduced/soy{m}_d{o}.prm"] = deck(m, o, props[m], calibrated=cal[m], fill_count=REDUCED_FILL_COUNT)
+            out[f"quick/soy{m}_d{o}.prm"] = deck(m, o, props[m], calibrated=cal[m], fill_count=QUICK_FILL_COUNT)
+    return out
+
+
 def main():
+    import sys
+    if sys.argv[1:] == ["--validation"]:
+        written = validation_decks()
+        for name, text in written.items():
+            (VALIDATION / name).parent.mkdir(parents=True, exist_ok=True)
+            (VALIDATION / name).write_text(text)
+        print(f"wrote {len(written)} decks in {VALIDATION}")
+        return
+    if sys.argv[1:]:
+        sys.exit("usage: make_decks.py [--validation]")
     for name, text in decks().items():
         (HERE / name).write_text(text)
     print(f"wrote 13 decks in {HERE}")

@@ -1,6 +1,7 @@
 """The readers and windows the bench tables share (bench/silo_results.py), the agreement of the
 tables in results/paper/README.md with the scripts said to print them, and of the paper decks with
 the generator they say wrote them (cases/paper/make_decks.py)."""
+import math
 import os
 import subprocess
 import sys
@@ -108,6 +109,46 @@ class PaperDecks(unittest.TestCase):
         for name, text in written.items():
             with open(os.path.join(ROOT, "cases", "paper", name)) as f:
                 self.assertEqual(f.read(), text, f"cases/paper/{name} differs from make_decks.py's output")
+
+    def test_the_validation_set_is_what_make_decks_writes_from_its_parameters(self):
+        sys.path.insert(0, os.path.join(ROOT, "cases", "paper"))
+        import make_decks
+
+        written = make_decks.validation_decks()
+        self.assertEqual(len(written), 36)  # twelve conditions: full, reduced and quick charges
+        for name, text in written.items():
+            with open(os.path.join(ROOT, "cases", "validation", name)) as f:
+                self.assertEqual(f.read(), text, f"cases/validation/{name} differs from make_decks.py --validation")
+        on_disk = {os.path.relpath(os.path.join(d, n), os.path.join(ROOT, "cases", "validation"))
+                   for d, _, files in os.walk(os.path.join(ROOT, "cases", "validation")) for n in files
+                   if n.endswith(".prm")}
+        self.assertEqual(on_disk, set(written), "a deck in cases/validation that the generator does not write")
+
+    def test_the_derived_densities_keep_the_dry_mass(self):
+        sys.path.insert(0, os.path.join(ROOT, "cases", "paper"))
+        import make_decks
+
+        props = make_decks.properties()
+        # The clump's union by inclusion-exclusion against a direct count on a fine grid.
+        row = props[60]
+        d = math.sqrt(float(row["width_mm"]) * float(row["thickness_mm"]))
+        a = 0.5 * (float(row["length_mm"]) - d)
+        n, inside = 120, 0
+        lo, hi = -(a + d / 2), a + d / 2
+        for i in range(n):
+            x = lo + (hi - lo) * (i + 0.5) / n
+            for j in range(n):
+                y = -d / 2 + d * (j + 0.5) / n
+                for k in range(n):
+                    z = -d / 2 + d * (k + 0.5) / n
+                    if any((x - c) ** 2 + y * y + z * z <= d * d / 4 for c in (-a, 0.0, a)):
+                        inside += 1
+        grid_mm3 = inside * (hi - lo) * d * d / n ** 3
+        self.assertAlmostEqual(make_decks.bean_volume_m3(60, row) * 1e9 / grid_mm3, 1.0, delta=0.01)
+        dry_12 = make_decks.DENSITY_KG_M3 * make_decks.bean_volume_m3(12, props[12]) * (1 - 0.12)
+        for m in (12, 20, 40, 60):
+            bean_kg = make_decks.derived_density_kg_m3(m, props) * make_decks.bean_volume_m3(m, props[m])
+            self.assertAlmostEqual(bean_kg * (1 - m / 100) / dry_12, 1.0, places=12)
 
     def test_time_step_within_a_fifth_of_the_rayleigh_time(self):
         sys.path.insert(0, os.path.join(ROOT, "cases", "paper"))

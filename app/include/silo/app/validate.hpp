@@ -1,0 +1,76 @@
+// `silo validate`: the study's conditions run by one parameter set per moisture, several seeds
+// each, against the study's measured outcomes.
+//
+// A validation set is a folder of case decks (*.prm), one per condition; each deck names its
+// condition by its own Bean/Moisture content and Geometry/Orifice diameter. The measured outcomes
+// are a CSV in the form of cases/data/paper_calibration_outcomes.csv (moisture_pct, orifice_mm,
+// jammed, discharge_time_s, flow_rate_kg_s, mfi, mfi_sd, flow_class, peak_pressure_sensor); a
+// condition without a measured row is a prediction.
+//
+// Every run is `silo dem DECK --seed S` in its own process (the executable itself), so that one
+// failed run does not end the others and `--jobs` runs share the cores. The folder DIR gets:
+//   runs/soy<m>_d<o>/seed<S>/      each run's `silo dem` output, and its log beside it
+//   runs.csv                       one row per run
+//   validation.csv                 one row per condition: simulated (mean, sd over the seeds)
+//                                  against measured, the relative errors and the targets' checks
+//   mfi.csv                        the marker-layer measurement of every run
+//   mass_profiles.csv              every run's load cell (discharged mass against time)
+//   predictions.csv                every condition as the model predicts it (the study's columns)
+//   summary.json, manifest.json, report/index.html (the table, the parity plot, the mass profiles)
+#pragma once
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace silo::app {
+
+/// One row of the measured-outcomes CSV. Numbers the study does not give are NaN.
+struct MeasuredOutcome {
+  int moisture_pct = 0;
+  int orifice_mm = 0;
+  bool jammed = false;
+  double discharge_time_s = 0.0;
+  double flow_rate_kg_s = 0.0;
+  double mfi = 0.0;
+  double mfi_sd = 0.0;
+  std::string flow_class;            ///< "mass", "funnel" or "no-flow"
+  std::string peak_pressure_sensor;  ///< "A".."E" or "" when the study does not say
+};
+
+/// A measured-outcomes file that cannot be used: what() reads "FILE:LINE: column COLUMN: what is wrong".
+class MeasuredOutcomeError : public std::runtime_error {
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Reads the measured outcomes ('#' comment lines, a header, one row per condition). Throws
+/// MeasuredOutcomeError for a missing column, a field that is not what its column holds, or a
+/// condition given twice.
+std::vector<MeasuredOutcome> read_measured_outcomes(const std::filesystem::path& file);
+
+/// The flow class of a discharge as the study reads it: "no-flow" when jammed, else "mass" for an
+/// MFI of at least 0.3 and "funnel" below.
+std::string flow_class_of(bool jammed, double mfi);
+
+struct ValidateOptions {
+  std::filesystem::path output_directory;
+  std::filesystem::path cases_directory;  ///< the validation set's decks
+  std::filesystem::path measured_file;    ///< the measured outcomes
+  std::filesystem::path executable;       ///< this `silo` (runs `silo dem` per seed)
+  unsigned int seeds = 3;                 ///< seeds 1..seeds per condition
+  unsigned int jobs = 1;                  ///< runs at a time
+  unsigned int threads_per_run = 1;       ///< each run's Run/Threads
+  bool force = false;
+  bool resume = false;  ///< keep the finished runs found in DIR/runs (their summary.json), redo the rest
+  std::string command_line;
+};
+
+/// Runs the validation set; prints the table. Returns 0 when every run finished (a jam is a
+/// result), 1 when a run failed (the table marks it). Throws InputError for a bad deck,
+/// MeasuredOutcomeError for a bad measured file, OutputDirectoryError for a folder in use, before
+/// any run starts.
+int run_validation(const ValidateOptions& options);
+
+}  // namespace silo::app

@@ -1,0 +1,783 @@
+#include "silo/app/validate.hpp"
+
+#include "silo/app/atomic_file.hpp"
+#include "silo/app/figures.hpp"
+#include "silo/app/manifest.hpp"
+#include "silo/app/output_directory.hpp"
+#include "silo/app/parameters.hpp"
+#include "silo/app/report.hpp"
+#include "silo/coupling/dem_output.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <set>
+#include <sstream>
+#include <tuple>
+
+namespace silo::app {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const double nan_value = std::nan("");
+
+std::string trim(const std::string& s) {
+  const auto b = s.find_first_not_of(" \t\r");
+  if (b == std::string::npos) return {};
+  return s.substr(b, s.find_last_not_of(" \t\r") - b + 1);
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) fields.push_back(trim(f));
+  if (!line.empty() && line.back() == ',') fields.emplace_back();
+  return fields;
+}
+
+/// A number of a JSON object (NaN when missing or not a number), without json::value's
+/// null-pointer paths that GCC's -Wnull-dereference flags.
+double num(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : nan_value;
+}
+bool flag(const nlohmann::json& j, const char* key) {
+  const auto it = j.find(key);
+  return it != j.end() && it->is_boolean() && it->get<bool>();
+}
+
+double mean_of(const std::vector<double>& v) {
+  return v.empty() ? nan_value : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+/// The sample standard deviation (n - 1); NaN for fewer than two values.
+double sd_of(const std::vector<double>& v) {
+  if (v.size() < 2) return nan_value;
+  const double m = mean_of(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / static_cast<double>(v.size() - 1));
+}
+
+std::string fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream s;
+  s << std::fixed << std::setprecision(decimals) << v;
+  return s.str();
+}
+std::string full(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream s;
+  s << std::setprecision(std::numeric_limits<double>::max_digits10) << v;
+  return s.str();
+}
+std::string percent(double rel) { return std::isfinite(rel) ? fixed(100.0 * rel, 1) + " %" : "-"; }
+
+std::string condition_name(int moisture_pct, int orifice_mm) {
+  return "soy" + std::to_string(moisture_pct) + "_d" + std::to_string(orifice_mm);
+}
+
+const std::vector<std::string> sensor_names = {"A", "B", "C", "D", "E"};
+
+/// One condition of the validation set: its deck and, if the study measured it, the outcome.
+struct Condition {
+  int moisture_pct = 0;
+  int orifice_mm = 0;
+  fs::path deck;
+  CaseParameters params;
+  const MeasuredOutcome* measured = nullptr;
+  std::string name() const { return condition_name(moisture_pct, orifice_mm); }
+};
+
+/// One seed of one condition, as `silo dem` left it.
+struct RunResult {
+  std::size_t condition = 0;
+  unsigned int seed = 0;
+  fs::path directory;
+  bool finished = false;  ///< summary.json written
+  std::string failure;    ///< why not, when not
+  bool jammed = false;
+  bool emptied = false;
+  double charge_kg = nan_value;
+  double flow_rate_kg_s = nan_value;
+  double discharge_time_s = nan_value;
+  double mfi = nan_value;
+  double mfi_v_wall_m_s = nan_value;
+  double mfi_v_center_m_s = nan_value;
+  double mfi_n_wall = nan_value;
+  double mfi_n_center = nan_value;
+  double bulk_density_kg_m3 = nan_value;
+  double wall_clock_s = nan_value;
+  std::array<double, 5> sensor_mean_Pa{nan_value, nan_value, nan_value, nan_value, nan_value};
+  std::string peak_sensor;  ///< the sensor with the highest mean over the middle half of the discharge
+  std::vector<double> time_s, discharged_kg;  ///< the load cell
+};
+
+/// The seeds of one condition combined.
+struct ConditionResult {
+  unsigned int runs = 0, finished = 0, jams = 0;
+  bool jammed = false;  ///< most seeds jammed
+  double charge_kg = nan_value;
+  double flow_rate = nan_value, flow_rate_sd = nan_value;
+  double discharge_time = nan_value, discharge_time_sd = nan_value;
+  bool discharge_time_scaled = false;  ///< a reduced charge: the study's charge at the simulated rate
+  bool study_charge = false;           ///< the run's charge is the study's (within 5 %)
+  double mfi = nan_value, mfi_sd = nan_value;
+  std::string flow_class, peak_sensor;
+  double flow_rate_error = nan_value,
+         discharge_time_error = nan_value;                   ///< (simulated - measured) / measured
+  std::string check_flow, check_jam, check_mfi, check_peak;  ///< "pass", "fail" or "n/a (...)"
+};
+
+void read_run(RunResult& r) {
+  const fs::path dem = r.directory / "dem";
+  std::ifstream in(dem / "summary.json");
+  if (!in) {
+    r.failure = "no dem/summary.json";
+    return;
+  }
+  nlohmann::json s;
+  try {
+    in >> s;
+  } catch (const std::exception& e) {
+    r.failure = std::string("dem/summary.json unreadable: ") + e.what();
+    return;
+  }
+  r.finished = true;
+  r.jammed = flag(s, "jammed");
+  r.emptied = flag(s, "emptied");
+  r.charge_kg = num(s, "charge_kg");
+  r.flow_rate_kg_s = num(s, "flow_rate_kg_s");
+  r.discharge_time_s = num(s, "discharge_time_s");
+  r.mfi = num(s, "mfi");
+  r.mfi_v_wall_m_s = num(s, "mfi_v_wall_m_s");
+  r.mfi_v_center_m_s = num(s, "mfi_v_center_m_s");
+  r.mfi_n_wall = num(s, "mfi_n_wall");
+  r.mfi_n_center = num(s, "mfi_n_center");
+  r.wall_clock_s = num(s, "wall_clock_s");
+  if (const auto rest = s.find("rest"); rest != s.end())
+    r.bulk_density_kg_m3 = num(*rest, "bulk_density_kg_m3");
+
+  const coupling::NumericTable load_cell = coupling::read_numeric_csv(dem / "mass.csv");
+  r.time_s = load_cell["time_s"];
+  r.discharged_kg = load_cell["discharged_kg"];
+
+  // The wall sensors over the middle half of the discharge (sensor clock: since the run started),
+  // as bench/paper-sensor-table reads them; a jammed run has no discharge to read.
+  if (r.jammed || !std::isfinite(r.discharge_time_s)) return;
+  const double open = num(s, "open_time_s");
+  const double t0 = open + 0.25 * r.discharge_time_s, t1 = open + 0.75 * r.discharge_time_s;
+  const coupling::NumericTable sensors = coupling::read_numeric_csv(dem / "wall_sensors.csv");
+  const auto& t = sensors["time_s"];
+  for (std::size_t k = 0; k < sensor_names.size(); ++k) {
+    const auto& p = sensors[sensor_names[k] + "_Pa"];
+    std::vector<double> in_window;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= t0 && t[i] <= t1) in_window.push_back(p[i]);
+    r.sensor_mean_Pa[k] = mean_of(in_window);
+  }
+  double highest = -1.0;
+  for (std::size_t k = 0; k < sensor_names.size(); ++k)
+    if (std::isfinite(r.sensor_mean_Pa[k]) && r.sensor_mean_Pa[k] > highest) {
+      highest = r.sensor_mean_Pa[k];
+      r.peak_sensor = sensor_names[k];
+    }
+}
+
+ConditionResult combine(const Condition& c, const std::vector<RunResult>& runs, std::size_t index) {
+  ConditionResult out;
+  std::vector<double> rate, time, mfi, charge;
+  std::map<std::string, unsigned int> peaks;
+  for (const RunResult& r : runs) {
+    if (r.condition != index) continue;
+    ++out.runs;
+    if (!r.finished) continue;
+    ++out.finished;
+    charge.push_back(r.charge_kg);
+    if (r.jammed) {
+      ++out.jams;
+      continue;
+    }
+    rate.push_back(r.flow_rate_kg_s);
+    if (std::isfinite(r.mfi)) mfi.push_back(r.mfi);
+    if (!r.peak_sensor.empty()) ++peaks[r.peak_sensor];
+  }
+  out.charge_kg = mean_of(charge);
+  out.jammed = out.finished > 0 && 2 * out.jams > out.finished;
+  // The study's charge is the deck's Fill mass; a deck with a Fill count charges fewer beans.
+  const double study_charge = c.params.procedure.fill_mass_kg;
+  out.study_charge =
+      std::isfinite(out.charge_kg) && std::abs(out.charge_kg - study_charge) <= 0.05 * study_charge;
+  out.flow_rate = mean_of(rate);
+  out.flow_rate_sd = sd_of(rate);
+  for (const RunResult& r : runs)
+    if (r.condition == index && r.finished && !r.jammed)
+      time.push_back(out.study_charge ? r.discharge_time_s : study_charge / r.flow_rate_kg_s);
+  out.discharge_time_scaled = !out.study_charge;
+  out.discharge_time = mean_of(time);
+  out.discharge_time_sd = sd_of(time);
+  out.mfi = mean_of(mfi);
+  out.mfi_sd = sd_of(mfi);
+  out.flow_class = out.finished == 0 ? "" : flow_class_of(out.jammed, out.mfi);
+  unsigned int most = 0;
+  for (const auto& [sensor, n] : peaks)
+    if (n > most) most = n, out.peak_sensor = sensor;
+
+  const MeasuredOutcome* m = c.measured;
+  if (!m) return out;
+  const auto rel = [](double sim, double meas) {
+    return std::isfinite(sim) && std::isfinite(meas) && meas != 0.0 ? (sim - meas) / meas : nan_value;
+  };
+  out.flow_rate_error = rel(out.flow_rate, m->flow_rate_kg_s);
+  out.discharge_time_error = rel(out.discharge_time, m->discharge_time_s);
+  const std::string reduced = "n/a (reduced charge)";
+  if (out.finished == 0) {
+    out.check_flow = out.check_jam = out.check_mfi = out.check_peak = "n/a (no finished run)";
+    return out;
+  }
+  out.check_jam = out.jammed == m->jammed ? "pass" : "fail";
+  if (m->jammed || out.jammed)
+    out.check_flow = "n/a (jam)";
+  else
+    out.check_flow =
+        std::abs(out.flow_rate_error) <= 0.10 && std::abs(out.discharge_time_error) <= 0.10 ? "pass" : "fail";
+  if (!std::isfinite(m->mfi) || out.jammed)
+    out.check_mfi = "n/a";
+  else if (!out.study_charge)
+    out.check_mfi = reduced;
+  else {
+    // On the right side of 0.3, and within two measured standard deviations where possible.
+    const bool side = (out.mfi >= 0.3) == (m->mfi >= 0.3);
+    const bool near = std::isfinite(m->mfi_sd) && std::abs(out.mfi - m->mfi) <= 2.0 * m->mfi_sd;
+    out.check_mfi = side ? (near ? "pass" : "pass (side of 0.3 only)") : "fail";
+  }
+  if (m->peak_pressure_sensor.empty() || out.jammed)
+    out.check_peak = "n/a";
+  else if (!out.study_charge)
+    out.check_peak = reduced;
+  else
+    out.check_peak = out.peak_sensor == m->peak_pressure_sensor ? "pass" : "fail";
+  return out;
+}
+
+/// Starts `silo dem` for one run; returns its pid. Its stdout and stderr go to DIR.log.
+pid_t start_run(const ValidateOptions& o, const Condition& c, const RunResult& r, bool force) {
+  std::vector<std::string> args = {o.executable.string(),
+                                   "dem",
+                                   c.deck.string(),
+                                   "--seed",
+                                   std::to_string(r.seed),
+                                   "--threads",
+                                   std::to_string(o.threads_per_run),
+                                   "--out",
+                                   r.directory.string()};
+  if (force) args.emplace_back("--force");
+  const std::string log = r.directory.string() + ".log";
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("silo validate: cannot start a run (fork failed)");
+  if (pid == 0) {
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, 1);
+      ::dup2(fd, 2);
+      ::close(fd);
+    }
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::string duration_text(double s) {
+  if (!std::isfinite(s) || s < 0) return "-";
+  std::ostringstream out;
+  if (s < 120)
+    out << static_cast<long>(std::lround(s)) << " s";
+  else
+    out << fixed(s / 60.0, 1) << " min";
+  return out.str();
+}
+
+void run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
+             std::vector<RunResult>& runs) {
+  std::vector<std::size_t> todo;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    if (!(o.resume && fs::exists(runs[i].directory / "dem" / "summary.json"))) todo.push_back(i);
+  std::cout << "silo validate: " << conditions.size() << " conditions x " << o.seeds
+            << " seeds = " << runs.size() << " runs";
+  if (todo.size() != runs.size())
+    std::cout << " (" << runs.size() - todo.size() << " kept from an earlier run)";
+  std::cout << ", " << o.jobs << " at a time, " << o.threads_per_run << " thread(s) each" << std::endl;
+
+  const auto start = std::chrono::steady_clock::now();
+  std::map<pid_t, std::size_t> running;
+  std::size_t next = 0, done = 0;
+  while (done < todo.size()) {
+    while (running.size() < o.jobs && next < todo.size()) {
+      RunResult& r = runs[todo[next++]];
+      const bool reuse_folder = fs::exists(r.directory);
+      running[start_run(o, conditions[r.condition], r, o.force || reuse_folder)] = todo[next - 1];
+    }
+    int status = 0;
+    const pid_t pid = ::waitpid(-1, &status, 0);
+    if (pid < 0) throw std::runtime_error("silo validate: lost track of its runs (waitpid failed)");
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;
+    RunResult& r = runs[it->second];
+    running.erase(it);
+    ++done;
+    const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    read_run(r);
+    if (code != 0) {
+      r.finished = false;
+      r.failure = "silo dem exited with " + std::to_string(code) + " (see " +
+                  r.directory.filename().string() + ".log)";
+    }
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double eta = elapsed / static_cast<double>(done) * static_cast<double>(todo.size() - done);
+    std::cout << "silo validate: " << done << "/" << todo.size() << " " << conditions[r.condition].name()
+              << " seed " << r.seed << ": ";
+    if (!r.finished)
+      std::cout << "FAILED, " << r.failure;
+    else if (r.jammed)
+      std::cout << "jammed";
+    else
+      std::cout << fixed(r.flow_rate_kg_s, 3) << " kg/s, MFI " << fixed(r.mfi, 2);
+    std::cout << "; elapsed " << duration_text(elapsed) << ", ETA " << duration_text(eta) << std::endl;
+  }
+  for (RunResult& r : runs)
+    if (!r.finished && r.failure.empty()) read_run(r);  // the runs kept by --resume
+}
+
+std::string yes_no(bool b) { return b ? "yes" : "no"; }
+
+void write_outputs(const ValidateOptions& o, const std::vector<Condition>& conditions,
+                   const std::vector<RunResult>& runs, const std::vector<ConditionResult>& results) {
+  const fs::path& dir = o.output_directory;
+  write_atomically(dir / "runs.csv", [&](std::ostream& f) {
+    f << "# silo validate: one row per run (seed) of every condition; jammed/emptied/finished 1 or 0\n"
+      << "moisture_pct,orifice_mm,seed_1,finished_1,jammed_1,emptied_1,charge_kg,flow_rate_kg_s,"
+         "discharge_time_s,mfi_1,bulk_density_at_rest_kg_m3,A_discharge_Pa,B_discharge_Pa,C_discharge_Pa,"
+         "D_discharge_Pa,E_discharge_Pa,peak_pressure_sensor,wall_clock_s\n";
+    for (const RunResult& r : runs) {
+      const Condition& c = conditions[r.condition];
+      f << c.moisture_pct << "," << c.orifice_mm << "," << r.seed << "," << r.finished << "," << r.jammed
+        << "," << r.emptied << "," << full(r.charge_kg) << "," << full(r.flow_rate_kg_s) << ","
+        << full(r.discharge_time_s) << "," << full(r.mfi) << "," << full(r.bulk_density_kg_m3);
+      for (double p : r.sensor_mean_Pa) f << "," << full(p);
+      f << "," << r.peak_sensor << "," << full(r.wall_clock_s) << "\n";
+    }
+  });
+  write_atomically(dir / "mfi.csv", [&](std::ostream& f) {
+    f << "# silo validate: the marker layer of every run (MFI = v_wall / v_center, beans tracked in each "
+         "class)\n"
+      << "moisture_pct,orifice_mm,seed_1,mfi_1,v_wall_m_s,v_center_m_s,markers_wall_count,markers_center_"
+         "count,"
+         "charge_kg\n";
+    for (const RunResult& r : runs) {
+      const Condition& c = conditions[r.condition];
+      f << c.moisture_pct << "," << c.orifice_mm << "," << r.seed << "," << full(r.mfi) << ","
+        << full(r.mfi_v_wall_m_s) << "," << full(r.mfi_v_center_m_s) << "," << full(r.mfi_n_wall) << ","
+        << full(r.mfi_n_center) << "," << full(r.charge_kg) << "\n";
+    }
+  });
+  write_atomically(dir / "mass_profiles.csv", [&](std::ostream& f) {
+    f << "# silo validate: every run's load cell, discharged mass against time since the gate opened\n"
+      << "moisture_pct,orifice_mm,seed_1,time_s,discharged_kg\n";
+    for (const RunResult& r : runs)
+      for (std::size_t i = 0; i < r.time_s.size(); ++i)
+        f << conditions[r.condition].moisture_pct << "," << conditions[r.condition].orifice_mm << ","
+          << r.seed << "," << full(r.time_s[i]) << "," << full(r.discharged_kg[i]) << "\n";
+  });
+  write_atomically(dir / "validation.csv", [&](std::ostream& f) {
+    f << "# silo validate: simulated (mean and sample sd over the seeds) against measured; errors are\n"
+      << "# (simulated - measured) / measured. discharge_time_basis: run = the run's own discharge;\n"
+      << "# scaled = the study's charge (the deck's Fill mass) at the simulated flow rate, for a reduced "
+         "charge.\n"
+      << "moisture_pct,orifice_mm,role,seeds_count,finished_count,jammed_count,charge_kg,flow_rate_kg_s,"
+         "flow_rate_sd_kg_s,measured_flow_rate_kg_s,flow_rate_error_1,discharge_time_s,discharge_time_sd_s,"
+         "discharge_time_basis,measured_discharge_time_s,discharge_time_error_1,mfi_1,mfi_sd_1,measured_mfi_"
+         "1,"
+         "measured_mfi_sd_1,flow_class,measured_flow_class,peak_pressure_sensor,measured_peak_pressure_"
+         "sensor,"
+         "check_flow,check_jam,check_mfi,check_peak\n";
+    for (std::size_t i = 0; i < conditions.size(); ++i) {
+      const Condition& c = conditions[i];
+      const ConditionResult& x = results[i];
+      const MeasuredOutcome* m = c.measured;
+      f << c.moisture_pct << "," << c.orifice_mm << "," << (m ? "calibration" : "prediction") << "," << x.runs
+        << "," << x.finished << "," << x.jams << "," << full(x.charge_kg) << "," << full(x.flow_rate) << ","
+        << full(x.flow_rate_sd) << "," << (m ? full(m->flow_rate_kg_s) : "") << "," << full(x.flow_rate_error)
+        << "," << full(x.discharge_time) << "," << full(x.discharge_time_sd) << ","
+        << (x.discharge_time_scaled ? "scaled" : "run") << "," << (m ? full(m->discharge_time_s) : "") << ","
+        << full(x.discharge_time_error) << "," << full(x.mfi) << "," << full(x.mfi_sd) << ","
+        << (m ? full(m->mfi) : "") << "," << (m ? full(m->mfi_sd) : "") << "," << x.flow_class << ","
+        << (m ? m->flow_class : "") << "," << x.peak_sensor << "," << (m ? m->peak_pressure_sensor : "")
+        << "," << x.check_flow << "," << x.check_jam << "," << x.check_mfi << "," << x.check_peak << "\n";
+    }
+  });
+  write_atomically(dir / "predictions.csv", [&](std::ostream& f) {
+    f << "moisture_pct,orifice_mm,jammed,flow_rate_kg_s,flow_rate_sd,discharge_time_s,mfi,mfi_sd,flow_class,"
+         "peak_pressure_sensor\n";
+    for (std::size_t i = 0; i < conditions.size(); ++i) {
+      const ConditionResult& x = results[i];
+      f << conditions[i].moisture_pct << "," << conditions[i].orifice_mm << ","
+        << (x.finished ? yes_no(x.jammed) : "") << "," << full(x.flow_rate) << "," << full(x.flow_rate_sd)
+        << "," << full(x.discharge_time) << "," << full(x.mfi) << "," << full(x.mfi_sd) << "," << x.flow_class
+        << "," << x.peak_sensor << "\n";
+    }
+  });
+}
+
+/// The table as printed and as the report shows it (Markdown).
+std::string table_text(const std::vector<Condition>& conditions,
+                       const std::vector<ConditionResult>& results) {
+  std::ostringstream t;
+  t << "| condition | seeds (jammed) | flow rate kg/s sim (sd) / measured | error | discharge time s sim / "
+       "measured | error | MFI sim (sd) / measured | flow class sim / measured | peak sensor sim / measured "
+       "| "
+       "checks: flow, jam, MFI, peak |\n"
+    << "|---|---|---|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < conditions.size(); ++i) {
+    const Condition& c = conditions[i];
+    const ConditionResult& x = results[i];
+    const MeasuredOutcome* m = c.measured;
+    const std::string meas = m ? "" : "(prediction)";
+    t << "| " << c.name() << " | " << x.finished << "/" << x.runs << " (" << x.jams << ") | "
+      << (x.jammed ? "jammed" : fixed(x.flow_rate, 3) + " (" + fixed(x.flow_rate_sd, 3) + ")") << " / "
+      << (m ? (m->jammed ? "jammed" : fixed(m->flow_rate_kg_s, 3)) : meas) << " | "
+      << percent(x.flow_rate_error) << " | "
+      << (x.jammed ? "-" : fixed(x.discharge_time, 1) + (x.discharge_time_scaled ? " (scaled)" : "")) << " / "
+      << (m ? (m->jammed ? "-" : fixed(m->discharge_time_s, 1)) : meas) << " | "
+      << percent(x.discharge_time_error) << " | "
+      << (x.jammed ? "-" : fixed(x.mfi, 2) + " (" + fixed(x.mfi_sd, 2) + ")") << " / "
+      << (m ? (std::isfinite(m->mfi) ? fixed(m->mfi, 2) : "-") : meas) << " | " << x.flow_class << " / "
+      << (m ? m->flow_class : meas) << " | " << (x.peak_sensor.empty() ? "-" : x.peak_sensor) << " / "
+      << (m ? (m->peak_pressure_sensor.empty() ? "-" : m->peak_pressure_sensor) : meas) << " | ";
+    if (m)
+      t << x.check_flow << ", " << x.check_jam << ", " << x.check_mfi << ", " << x.check_peak;
+    else
+      t << "-";
+    t << " |\n";
+  }
+  return t.str();
+}
+
+void write_report_page(const ValidateOptions& o, const std::vector<Condition>& conditions,
+                       const std::vector<RunResult>& runs, const std::vector<ConditionResult>& results,
+                       const std::string& table) {
+  const fs::path report = o.output_directory / "report";
+  FigureDrawer drawer(report / "plots");
+  std::vector<Figure> figures;
+  {  // The parity plot: simulated against measured flow rate, the seeds' sd as error bars.
+    std::ostringstream d;
+    d << "# measured_kg_s,simulated_kg_s,simulated_sd_kg_s,moisture_pct,orifice_mm\n";
+    double top = 0.0;
+    for (std::size_t i = 0; i < conditions.size(); ++i) {
+      const MeasuredOutcome* m = conditions[i].measured;
+      if (!m || m->jammed || !std::isfinite(results[i].flow_rate)) continue;
+      d << full(m->flow_rate_kg_s) << "," << full(results[i].flow_rate) << ","
+        << full(std::isfinite(results[i].flow_rate_sd) ? results[i].flow_rate_sd : 0.0) << ","
+        << conditions[i].moisture_pct << "," << conditions[i].orifice_mm << "\n";
+      top = std::max({top, m->flow_rate_kg_s, results[i].flow_rate});
+    }
+    top = top > 0.0 ? 1.15 * top : 1.0;
+    std::ostringstream p;
+    p << "set xlabel 'measured flow rate [kg/s]'\nset ylabel 'simulated flow rate [kg/s]'\nset size square\n"
+      << "set xrange [0:" << top << "]\nset yrange [0:" << top << "]\nset key inside left top\n"
+      << "plot x with lines lc rgb 'black' title 'parity', 1.1*x with lines dt 2 lc rgb 'gray50' title '+-10 "
+         "%', "
+         "0.9*x with lines dt 2 lc rgb 'gray50' notitle, "
+         "data using 1:($4==12?$2:1/0):3 with yerrorbars pt 7 ps 1.2 lc rgb '#1f77b4' title '12 %', "
+         "data using 1:($4!=12?$2:1/0):3 with yerrorbars pt 5 ps 1.2 lc rgb '#d62728' title 'wetter', "
+         "data using 1:2:(sprintf('%d/%d', $4, $5)) with labels offset 2.5,0.6 font ',9' notitle\n";
+    figures.push_back(drawer.draw(
+        "parity", "Simulated against measured flow rate (mean and sd over the seeds).", d.str(), p.str()));
+  }
+  {  // The mass profiles: every run, one colour per condition.
+    std::ostringstream d;
+    d << "# time_s,discharged_kg (one block per run; blocks separated by two blank lines)\n";
+    std::ostringstream p;
+    p << "set xlabel 'time since the gate opened [s]'\nset ylabel 'discharged mass [kg]'\nplot ";
+    unsigned int block = 0;
+    for (std::size_t c = 0; c < conditions.size(); ++c) {
+      bool titled = false;
+      for (const RunResult& r : runs) {
+        if (r.condition != c || r.time_s.empty()) continue;
+        for (std::size_t i = 0; i < r.time_s.size(); i += 5)
+          d << full(r.time_s[i]) << "," << full(r.discharged_kg[i]) << "\n";
+        d << "\n\n";
+        p << (block ? ", " : "") << "data index " << block << " using 1:2 with lines lw 1.5 lc " << c + 1
+          << (titled ? " notitle" : " title '" + conditions[c].name() + "'");
+        titled = true;
+        ++block;
+      }
+    }
+    if (block == 0) p << "0 notitle";
+    p << "\n";
+    figures.push_back(drawer.draw(
+        "mass_profiles", "The load cell of every run: discharged mass against time.", d.str(), p.str()));
+  }
+  // The page: the table (Markdown converted to an HTML table) and the figures.
+  std::ostringstream h;
+  h << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\"><title>silo validate</title>\n"
+    << "<style>body{font-family:sans-serif;max-width:1200px;margin:2em auto;padding:0 1em}"
+       "table{border-collapse:collapse;font-size:90%}td,th{border:1px solid #ccc;padding:3px 6px}"
+       "th{background:#eee}.note{color:#a00}figure{margin:1.5em 0}</style></head><body>\n"
+    << "<h1>Validation against the reference study</h1>\n<p>" << html_escape(o.command_line) << "</p>\n"
+    << "<p>Validation set " << html_escape(o.cases_directory.string()) << ", measured outcomes "
+    << html_escape(o.measured_file.string()) << ", " << o.seeds << " seeds per condition.</p>\n<table>\n";
+  std::istringstream lines(table);
+  unsigned int row = 0;
+  for (std::string line; std::getline(lines, line); ++row) {
+    if (row == 1) continue;  // the Markdown separator
+    std::vector<std::string> cells;
+    std::stringstream cs(line);
+    std::string cell;
+    std::getline(cs, cell, '|');  // before the first bar
+    while (std::getline(cs, cell, '|')) cells.push_back(trim(cell));
+    h << "<tr>";
+    for (const std::string& x : cells)
+      h << (row == 0 ? "<th>" : "<td>") << html_escape(x) << (row == 0 ? "</th>" : "</td>");
+    h << "</tr>\n";
+  }
+  h << "</table>\n<p>Files: <a href=\"../validation.csv\">validation.csv</a>, <a "
+       "href=\"../runs.csv\">runs.csv</a>, "
+       "<a href=\"../mfi.csv\">mfi.csv</a>, <a href=\"../mass_profiles.csv\">mass_profiles.csv</a>, "
+       "<a href=\"../predictions.csv\">predictions.csv</a>.</p>\n";
+  for (const Figure& f : figures) {
+    h << "<figure id=\"" << f.id << "\">\n";
+    if (!f.svg.empty())
+      h << f.svg << "\n";
+    else
+      h << "<p class=\"note\">" << html_escape(f.error) << "</p>\n";
+    h << "<figcaption>" << html_escape(f.caption) << "</figcaption></figure>\n";
+  }
+  h << "</body></html>\n";
+  write_atomically(report / "index.html", [&](std::ostream& out) { out << h.str(); });
+}
+
+}  // namespace
+
+std::string flow_class_of(bool jammed, double mfi) {
+  if (jammed) return "no-flow";
+  if (!std::isfinite(mfi)) return "";
+  return mfi >= 0.3 ? "mass" : "funnel";
+}
+
+std::vector<MeasuredOutcome> read_measured_outcomes(const fs::path& file) {
+  std::ifstream in(file);
+  if (!in) throw MeasuredOutcomeError(file.string() + ": cannot read the measured outcomes");
+  const std::vector<std::string> required = {"moisture_pct",     "orifice_mm",     "jammed",
+                                             "discharge_time_s", "flow_rate_kg_s", "mfi",
+                                             "mfi_sd",           "flow_class",     "peak_pressure_sensor"};
+  std::map<std::string, std::size_t> column;
+  std::vector<MeasuredOutcome> rows;
+  std::set<std::pair<int, int>> seen;
+  unsigned int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (trim(line).empty() || trim(line)[0] == '#') continue;
+    const std::vector<std::string> fields = split_csv(line);
+    const auto where = [&](const std::string& col) {
+      return file.string() + ":" + std::to_string(line_no) + ": column " + col + ": ";
+    };
+    if (column.empty()) {
+      for (std::size_t i = 0; i < fields.size(); ++i) column[fields[i]] = i;
+      for (const std::string& r : required)
+        if (!column.count(r))
+          throw MeasuredOutcomeError(where(r) + "missing from the header (it needs " + r + ")");
+      continue;
+    }
+    if (fields.size() != column.size())
+      throw MeasuredOutcomeError(file.string() + ":" + std::to_string(line_no) + ": " +
+                                 std::to_string(fields.size()) + " fields where the header has " +
+                                 std::to_string(column.size()));
+    const auto field = [&](const std::string& col) { return fields[column.at(col)]; };
+    const auto integer = [&](const std::string& col) {
+      const std::string v = field(col);
+      std::size_t used = 0;
+      int x = 0;
+      try {
+        x = std::stoi(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (v.empty() || used != v.size() || x <= 0)
+        throw MeasuredOutcomeError(where(col) + "'" + v + "' is not a positive whole number");
+      return x;
+    };
+    // A measured number, or empty where the study gives none (NaN).
+    const auto number = [&](const std::string& col) {
+      const std::string v = field(col);
+      if (v.empty()) return nan_value;
+      std::size_t used = 0;
+      double x = nan_value;
+      try {
+        x = std::stod(v, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != v.size() || !std::isfinite(x) || x < 0)
+        throw MeasuredOutcomeError(where(col) + "'" + v + "' is not a non-negative number");
+      return x;
+    };
+    MeasuredOutcome m;
+    m.moisture_pct = integer("moisture_pct");
+    m.orifice_mm = integer("orifice_mm");
+    const std::string jam = field("jammed");
+    if (jam != "yes" && jam != "no")
+      throw MeasuredOutcomeError(where("jammed") + "'" + jam + "' is not yes or no");
+    m.jammed = jam == "yes";
+    m.discharge_time_s = number("discharge_time_s");
+    m.flow_rate_kg_s = number("flow_rate_kg_s");
+    m.mfi = number("mfi");
+    m.mfi_sd = number("mfi_sd");
+    m.flow_class = field("flow_class");
+    if (m.flow_class != "mass" && m.flow_class != "funnel" && m.flow_class != "no-flow")
+      throw MeasuredOutcomeError(where("flow_class") + "'" + m.flow_class +
+                                 "' is not mass, funnel or no-flow");
+    if ((m.flow_class == "no-flow") != m.jammed)
+      throw MeasuredOutcomeError(where("flow_class") + "'" + m.flow_class + "' contradicts jammed = " + jam);
+    m.peak_pressure_sensor = field("peak_pressure_sensor");
+    if (!m.peak_pressure_sensor.empty() &&
+        std::find(sensor_names.begin(), sensor_names.end(), m.peak_pressure_sensor) == sensor_names.end())
+      throw MeasuredOutcomeError(where("peak_pressure_sensor") + "'" + m.peak_pressure_sensor +
+                                 "' is not a sensor of the rig (A-E)");
+    if (!m.jammed && !std::isfinite(m.flow_rate_kg_s))
+      throw MeasuredOutcomeError(where("flow_rate_kg_s") + "empty for a condition that flowed");
+    if (!seen.insert({m.moisture_pct, m.orifice_mm}).second)
+      throw MeasuredOutcomeError(file.string() + ":" + std::to_string(line_no) + ": " +
+                                 condition_name(m.moisture_pct, m.orifice_mm) + " is given a second time");
+    rows.push_back(m);
+  }
+  if (column.empty()) throw MeasuredOutcomeError(file.string() + ": no header line");
+  return rows;
+}
+
+int run_validation(const ValidateOptions& o) {
+  // Everything that can fail on input fails before anything is written.
+  const std::vector<MeasuredOutcome> measured = read_measured_outcomes(o.measured_file);
+  if (!fs::is_directory(o.cases_directory))
+    throw InputError(o.cases_directory.string(), 0, "", "the validation set is not a folder of decks");
+  std::vector<fs::path> decks;
+  for (const auto& e : fs::directory_iterator(o.cases_directory))
+    if (e.is_regular_file() && e.path().extension() == ".prm") decks.push_back(e.path());
+  std::sort(decks.begin(), decks.end());
+  if (decks.empty()) throw InputError(o.cases_directory.string(), 0, "", "holds no deck (*.prm)");
+  std::vector<Condition> conditions;
+  std::map<std::pair<int, int>, fs::path> by_condition;
+  for (const fs::path& deck : decks) {
+    Condition c;
+    c.deck = fs::absolute(deck);
+    c.params = parse_case_file(deck.string());
+    c.moisture_pct = static_cast<int>(std::lround(c.params.bean.moisture_content_pct));
+    c.orifice_mm = static_cast<int>(std::lround(c.params.geometry.orifice_diameter_m * 1000.0));
+    const auto [it, fresh] = by_condition.insert({{c.moisture_pct, c.orifice_mm}, deck});
+    if (!fresh)
+      throw InputError(deck.string(), 0, "",
+                       "is condition " + c.name() + " (Bean/Moisture content, Geometry/" +
+                           "Orifice diameter) as " + it->second.string() + " is");
+    for (const MeasuredOutcome& m : measured)
+      if (m.moisture_pct == c.moisture_pct && m.orifice_mm == c.orifice_mm) c.measured = &m;
+    conditions.push_back(std::move(c));
+  }
+  std::sort(conditions.begin(), conditions.end(), [](const Condition& a, const Condition& b) {
+    return std::tie(a.moisture_pct, a.orifice_mm) < std::tie(b.moisture_pct, b.orifice_mm);
+  });
+  if (o.resume) {
+    fs::create_directories(o.output_directory);
+  } else {
+    prepare_output_directory(o.output_directory, o.force);
+  }
+
+  std::vector<RunResult> runs;
+  for (std::size_t i = 0; i < conditions.size(); ++i)
+    for (unsigned int seed = 1; seed <= o.seeds; ++seed) {
+      RunResult r;
+      r.condition = i;
+      r.seed = seed;
+      r.directory =
+          fs::absolute(o.output_directory / "runs" / conditions[i].name() / ("seed" + std::to_string(seed)));
+      runs.push_back(r);
+    }
+  for (const RunResult& r : runs) fs::create_directories(r.directory.parent_path());
+
+  RunManifest manifest(o.command_line);
+  manifest.set("cases_directory", fs::absolute(o.cases_directory).string());
+  manifest.set("measured_file", fs::absolute(o.measured_file).string());
+  manifest.set("seeds", o.seeds);
+  manifest.set("jobs", o.jobs);
+  manifest.set("threads_per_run", o.threads_per_run);
+  manifest.finish(o.output_directory / "manifest.json");
+
+  run_all(o, conditions, runs);
+
+  std::vector<ConditionResult> results;
+  for (std::size_t i = 0; i < conditions.size(); ++i) results.push_back(combine(conditions[i], runs, i));
+  write_outputs(o, conditions, runs, results);
+  const std::string table = table_text(conditions, results);
+  write_report_page(o, conditions, runs, results, table);
+
+  unsigned int failed = 0;
+  nlohmann::json s;
+  s["conditions"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < conditions.size(); ++i) {
+    const ConditionResult& x = results[i];
+    nlohmann::json c = {{"moisture_pct", conditions[i].moisture_pct},
+                        {"orifice_mm", conditions[i].orifice_mm},
+                        {"deck", conditions[i].deck.string()},
+                        {"role", conditions[i].measured ? "calibration" : "prediction"},
+                        {"runs", x.runs},
+                        {"finished", x.finished},
+                        {"jammed_runs", x.jams},
+                        {"flow_class", x.flow_class},
+                        {"study_charge", x.study_charge}};
+    const auto put = [&](const char* key, double v) {
+      c[key] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+    };
+    put("flow_rate_kg_s", x.flow_rate);
+    put("flow_rate_sd_kg_s", x.flow_rate_sd);
+    put("flow_rate_error", x.flow_rate_error);
+    put("discharge_time_s", x.discharge_time);
+    put("discharge_time_error", x.discharge_time_error);
+    put("mfi", x.mfi);
+    put("mfi_sd", x.mfi_sd);
+    if (conditions[i].measured)
+      c["checks"] = {
+          {"flow", x.check_flow}, {"jam", x.check_jam}, {"mfi", x.check_mfi}, {"peak", x.check_peak}};
+    s["conditions"].push_back(c);
+    failed += x.runs - x.finished;
+  }
+  s["failed_runs"] = failed;
+  write_atomically(o.output_directory / "summary.json", [&](std::ostream& f) { f << s.dump(2) << "\n"; });
+  manifest.set("failed_runs", failed);
+  manifest.finish(o.output_directory / "manifest.json");
+
+  std::cout << "\n"
+            << table << "\nsilo validate: wrote " << (o.output_directory / "validation.csv").string()
+            << ", predictions.csv, runs.csv, mfi.csv, mass_profiles.csv and report/index.html" << std::endl;
+  for (const RunResult& r : runs)
+    if (!r.finished)
+      std::cerr << "silo validate: " << conditions[r.condition].name() << " seed " << r.seed
+                << " did not finish: " << r.failure << "\n";
+  return failed ? 1 : 0;
+}
+
+}  // namespace silo::app

@@ -1,0 +1,206 @@
+// `silo validate` as a user runs it: the quick validation set (cases/validation/quick, 200-bean
+// charges, two seeds), what its files must say of each other and of the measured outcomes, and the
+// refusals of bad input.
+#include "cli_support.hpp"
+
+#include <cmath>
+#include <map>
+#include <set>
+
+using namespace silo_cli_test;
+
+namespace {
+
+/// A CSV as rows of named text fields ('#' comment lines skipped).
+std::vector<std::map<std::string, std::string>> read_table(const fs::path& file,
+                                                           std::vector<std::string>* header = nullptr) {
+  std::ifstream in(file);
+  std::vector<std::map<std::string, std::string>> rows;
+  std::vector<std::string> names;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> fields;
+    std::stringstream s(line);
+    for (std::string f; std::getline(s, f, ',');) fields.push_back(f);
+    if (line.back() == ',') fields.emplace_back();
+    if (names.empty()) {
+      names = fields;
+      continue;
+    }
+    EXPECT_EQ(fields.size(), names.size()) << file << ": " << line;
+    std::map<std::string, std::string> row;
+    for (std::size_t i = 0; i < names.size() && i < fields.size(); ++i) row[names[i]] = fields[i];
+    rows.push_back(row);
+  }
+  if (header) *header = names;
+  return rows;
+}
+
+double number(const std::string& s) { return s.empty() ? std::nan("") : std::stod(s); }
+
+const fs::path source(SILO_SOURCE_DIR);
+
+/// Every condition of the quick set ran with its seeds, and the printed table names each.
+void every_condition_ran(const fs::path& out, const Result& quick) {
+  const auto rows = read_table(out / "validation.csv");
+  ASSERT_EQ(rows.size(), 12u);
+  std::set<std::string> roles;
+  for (const auto& r : rows) {
+    const std::string name = "soy" + r.at("moisture_pct") + "_d" + r.at("orifice_mm");
+    EXPECT_NE(quick.output.find("| " + name + " |"), std::string::npos)
+        << name << " missing from the printed table";
+    EXPECT_EQ(r.at("seeds_count"), "2");
+    EXPECT_EQ(r.at("finished_count"), "2");
+    for (int seed : {1, 2})
+      EXPECT_TRUE(fs::exists(out / "runs" / name / ("seed" + std::to_string(seed)) / "dem" / "summary.json"))
+          << name;
+    // 12 % and 60 % are the study's calibration set; 20 % and 40 % are withheld.
+    const bool measured = r.at("moisture_pct") == "12" || r.at("moisture_pct") == "60";
+    EXPECT_EQ(r.at("role"), measured ? "calibration" : "prediction") << name;
+    // A reduced charge is never compared with the study's MFI or peak sensor (they need 7 kg).
+    if (measured && r.at("flow_class") != "no-flow") {
+      EXPECT_EQ(r.at("check_mfi").rfind("n/a", 0), 0u) << name;
+    }
+  }
+  // The procedure's density: every model bean, sphere or clump, carries the mass of a 12 % bean of
+  // 1200 kg/m3 and d_mean 7.88 mm whose dry matter soaking kept, m_12 (1 - 0.12) / (1 - w). The
+  // engine computes the clump's volume itself (the union of its spheres), so this checks the
+  // generator's union volume too.
+  const double m12 = 1200.0 * M_PI / 6.0 * std::pow(7.88e-3, 3);
+  for (const auto& r : read_table(out / "runs.csv")) {
+    const double w = number(r.at("moisture_pct")) / 100.0;
+    // (the decks' densities have six digits)
+    EXPECT_NEAR(number(r.at("charge_kg")) / 200.0 / (m12 * (1.0 - 0.12) / (1.0 - w)), 1.0, 1e-4)
+        << r.at("moisture_pct") << " % beans";
+  }
+  // The seeds are different fills: their flow rates differ.
+  const auto runs = read_table(out / "runs.csv");
+  ASSERT_EQ(runs.size(), 24u);
+  EXPECT_NE(runs[0].at("flow_rate_kg_s"), runs[1].at("flow_rate_kg_s"));
+}
+
+/// validation.csv is the mean of runs.csv against the measured file.
+void table_adds_up(const fs::path& out) {
+  const auto measured = read_table(source / "cases" / "data" / "paper_calibration_outcomes.csv");
+  const auto runs = read_table(out / "runs.csv");
+  for (const auto& r : read_table(out / "validation.csv")) {
+    const std::string name = r.at("moisture_pct") + "/" + r.at("orifice_mm");
+    std::vector<double> rates;
+    unsigned int jams = 0;
+    for (const auto& run : runs)
+      if (run.at("moisture_pct") == r.at("moisture_pct") && run.at("orifice_mm") == r.at("orifice_mm")) {
+        if (run.at("jammed_1") == "1")
+          ++jams;
+        else
+          rates.push_back(number(run.at("flow_rate_kg_s")));
+      }
+    EXPECT_EQ(std::to_string(jams), r.at("jammed_count")) << name;
+    double mean = 0.0;
+    for (double x : rates) mean += x / static_cast<double>(rates.size());
+    if (!rates.empty()) {
+      EXPECT_NEAR(number(r.at("flow_rate_kg_s")), mean, 1e-12 * mean) << name;
+    }
+    for (const auto& m : measured) {
+      if (m.at("moisture_pct") != r.at("moisture_pct") || m.at("orifice_mm") != r.at("orifice_mm")) continue;
+      EXPECT_EQ(m.at("flow_class"), r.at("measured_flow_class")) << name;
+      if (m.at("flow_rate_kg_s").empty() || rates.empty()) continue;
+      const double meas = number(m.at("flow_rate_kg_s"));
+      EXPECT_DOUBLE_EQ(number(r.at("measured_flow_rate_kg_s")), meas) << name;
+      EXPECT_NEAR(number(r.at("flow_rate_error_1")), (mean - meas) / meas, 1e-12) << name;
+      const bool within = std::abs(number(r.at("flow_rate_error_1"))) <= 0.10 &&
+                          std::abs(number(r.at("discharge_time_error_1"))) <= 0.10;
+      EXPECT_EQ(r.at("check_flow"), within ? "pass" : "fail") << name;
+    }
+  }
+}
+
+/// predictions.csv has the study's columns and says what the table says; the page has its figures.
+void predictions_and_page(const fs::path& out) {
+  std::vector<std::string> header;
+  const auto predictions = read_table(out / "predictions.csv", &header);
+  EXPECT_EQ(header, (std::vector<std::string>{"moisture_pct", "orifice_mm", "jammed", "flow_rate_kg_s",
+                                              "flow_rate_sd", "discharge_time_s", "mfi", "mfi_sd",
+                                              "flow_class", "peak_pressure_sensor"}));
+  const auto table = read_table(out / "validation.csv");
+  ASSERT_EQ(predictions.size(), table.size());
+  for (std::size_t i = 0; i < predictions.size(); ++i) {
+    const auto& p = predictions[i];
+    EXPECT_EQ(p.at("moisture_pct"), table[i].at("moisture_pct"));
+    EXPECT_EQ(p.at("flow_rate_kg_s"), table[i].at("flow_rate_kg_s"));
+    ASSERT_TRUE(p.at("jammed") == "yes" || p.at("jammed") == "no") << p.at("jammed");
+    // The study's reading of the index: no flow when jammed, mass flow from an MFI of 0.3 up.
+    const std::string expected = p.at("jammed") == "yes"      ? "no-flow"
+                                 : number(p.at("mfi")) >= 0.3 ? "mass"
+                                                              : "funnel";
+    EXPECT_EQ(p.at("flow_class"), expected);
+  }
+  const std::string page = read(out / "report" / "index.html");
+  EXPECT_NE(page.find("soy60_d60"), std::string::npos);
+  EXPECT_NE(page.find("id=\"parity\""), std::string::npos);
+  if (std::system("command -v gnuplot > /dev/null 2>&1") == 0) {
+    std::size_t svgs = 0;
+    for (std::size_t at = page.find("<svg"); at != std::string::npos; at = page.find("<svg", at + 1)) ++svgs;
+    EXPECT_EQ(svgs, 2u) << "the parity plot and the mass profiles";
+  }
+}
+
+// One process runs the quick set (ctest runs each test in a process of its own, so a shared fixture
+// would run it once per test), then checks its files, a resume and a refusal.
+TEST_F(SiloCli, ValidateQuickRunsTheSetAndItsFilesAgree) {
+  const fs::path out = dir_ / "validate";
+  const Result quick = run("validate --quick --out " + out.string());
+  ASSERT_EQ(quick.exit_code, 0) << quick.output;
+  every_condition_ran(out, quick);
+  table_adds_up(out);
+  predictions_and_page(out);
+
+  // --resume keeps the finished runs and writes the same table.
+  const std::string before = read(out / "validation.csv");
+  const Result again = run("validate --quick --resume --out " + out.string());
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("(24 kept from an earlier run)"), std::string::npos) << again.output;
+  EXPECT_EQ(read(out / "validation.csv"), before);
+
+  // A used folder is refused without --force.
+  const Result refused = run("validate --quick --out " + out.string());
+  EXPECT_EQ(refused.exit_code, 3) << refused.output;
+  EXPECT_NE(refused.output.find("is not empty"), std::string::npos) << refused.output;
+}
+
+TEST_F(SiloCli, ValidateRefusesABadMeasuredFileWithItsLineAndColumnBeforeAnyRun) {
+  const fs::path bad = dir_ / "measured.csv";
+  std::ifstream in(source / "cases" / "data" / "paper_calibration_outcomes.csv");
+  std::ofstream out(bad);
+  unsigned int line_no = 0, bad_line = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.rfind("12,50,", 0) == 0) {
+      line.replace(line.find(",mass,"), 6, ",plug,");
+      bad_line = line_no;
+    }
+    out << line << "\n";
+  }
+  out.close();
+  ASSERT_GT(bad_line, 0u);
+  const fs::path result = dir_ / "out";
+  const Result r = run("validate --quick --measured " + bad.string() + " --out " + result.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(bad.string() + ":" + std::to_string(bad_line) + ": column flow_class: 'plug'"),
+            std::string::npos)
+      << r.output;
+  EXPECT_FALSE(fs::exists(result)) << "nothing may be written for bad input";
+}
+
+TEST_F(SiloCli, ValidateRefusesTwoDecksOfOneCondition) {
+  const fs::path set = dir_ / "set";
+  fs::create_directories(set);
+  fs::copy_file(source / "cases" / "validation" / "quick" / "soy12_d40.prm", set / "a.prm");
+  fs::copy_file(source / "cases" / "validation" / "quick" / "soy12_d40.prm", set / "b.prm");
+  const fs::path result = dir_ / "out";
+  const Result r = run("validate --cases " + set.string() + " --out " + result.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("is condition soy12_d40"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(result));
+}
+
+}  // namespace
