@@ -66,6 +66,17 @@ std::string html_escape(const std::string& text) {
   return out;
 }
 
+std::string figure_html(const Figure& f, const std::string& id_prefix) {
+  std::ostringstream h;
+  h << "<figure id=\"" << id_prefix << f.id << "\">\n";
+  if (!f.svg.empty())
+    h << f.svg << "\n";
+  else
+    h << "<p class=\"note\">" << html_escape(f.error) << "</p>\n";
+  h << "<figcaption>" << html_escape(f.caption) << "</figcaption>\n</figure>\n";
+  return h.str();
+}
+
 ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
   ReportOutcome outcome;
   const nlohmann::json& s = *in.summary;
@@ -290,14 +301,7 @@ ReportOutcome write_report(const ReportInput& in, const fs::path& directory) {
       dem.contains("rest") ? number(num(dem["rest"], "bulk_density_kg_m3")) + " kg/m3" : "&ndash;");
   h << "</table>\n";
 
-  const auto put_figure = [&](const Figure& f) {
-    h << "<figure id=\"fig-" << f.id << "\">\n";
-    if (!f.svg.empty())
-      h << f.svg << "\n";
-    else
-      h << "<p class=\"note\">" << html_escape(f.error) << "</p>\n";
-    h << "<figcaption>" << html_escape(f.caption) << "</figcaption>\n</figure>\n";
-  };
+  const auto put_figure = [&](const Figure& f) { h << figure_html(f, "fig-"); };
   put_figure(figures[0]);
   put_figure(figures[1]);
   h << "<h3>Sensor means over the steady discharge</h3>\n<table><tr><th>sensor</th><th>region</th><th>z "

@@ -561,14 +561,7 @@ void write_report_page(const ValidateOptions& o, const std::vector<Condition>& c
        "href=\"../runs.csv\">runs.csv</a>, "
        "<a href=\"../mfi.csv\">mfi.csv</a>, <a href=\"../mass_profiles.csv\">mass_profiles.csv</a>, "
        "<a href=\"../predictions.csv\">predictions.csv</a>.</p>\n";
-  for (const Figure& f : figures) {
-    h << "<figure id=\"" << f.id << "\">\n";
-    if (!f.svg.empty())
-      h << f.svg << "\n";
-    else
-      h << "<p class=\"note\">" << html_escape(f.error) << "</p>\n";
-    h << "<figcaption>" << html_escape(f.caption) << "</figcaption></figure>\n";
-  }
+  for (const Figure& f : figures) h << figure_html(f, "");
   h << "</body></html>\n";
   write_atomically(report / "index.html", [&](std::ostream& out) { out << h.str(); });
 }

@@ -8,6 +8,7 @@
 // redrawn or restyled.
 #pragma once
 
+#include "silo/app/figures.hpp"
 #include "silo/app/parameters.hpp"
 #include "silo/coupling/dem_output.hpp"
 #include "silo/coupling/wall_assessment.hpp"
@@ -61,5 +62,9 @@ ReportOutcome write_report(const ReportInput& input, const std::filesystem::path
 
 /// The HTML text of `text` with & < > " escaped.
 std::string html_escape(const std::string& text);
+
+/// A drawn figure as an HTML <figure> (id `id_prefix` + its id): the inline SVG, or the reason it
+/// could not be drawn, and its caption.
+std::string figure_html(const Figure& f, const std::string& id_prefix);
 
 }  // namespace silo::app
