@@ -139,7 +139,7 @@ int main(int argc, char** argv) {
   validate_cmd->add_option("--seeds", validate_seeds, "Seeds per condition, 1..N (default 3; 2 with --quick)")
       ->check(CLI::Range(1, 100));
   unsigned int validate_jobs = 0;
-  validate_cmd->add_option("--jobs", validate_jobs, "Runs at a time (default: the number of cores)")
+  validate_cmd->add_option("--jobs", validate_jobs, "Runs at a time (default: the cores over --threads)")
       ->check(CLI::Range(1, 256));
   validate_cmd->add_option("--threads", validate.threads_per_run, "OpenMP threads of each run (default 1)")
       ->check(CLI::Range(1, 256));
@@ -245,7 +245,9 @@ int main(int argc, char** argv) {
                                    ? std::filesystem::path(validate_measured)
                                    : source / "cases" / "data" / "paper_calibration_outcomes.csv";
       validate.seeds = validate_seeds ? validate_seeds : validate_quick ? 2u : 3u;
-      validate.jobs = validate_jobs ? validate_jobs : std::max(1u, std::thread::hardware_concurrency());
+      validate.jobs = validate_jobs
+                          ? validate_jobs
+                          : std::max(1u, std::thread::hardware_concurrency() / validate.threads_per_run);
       validate.executable = std::filesystem::read_symlink("/proc/self/exe");
       validate.command_line = command.str();
       return silo::app::run_validation(validate);
