@@ -2,6 +2,7 @@
 
 #include "silo/app/atomic_file.hpp"
 #include "silo/app/figures.hpp"
+#include "silo/app/json_fields.hpp"
 #include "silo/app/shell_outputs.hpp"
 #include "silo/geometry/silo_geometry.hpp"
 
@@ -24,24 +25,10 @@ std::string number(double v, int digits = 4) {
   return s.str();
 }
 
-/// A number of a JSON object (NaN when missing or not a number), without json::value's
-/// null-pointer paths that GCC's -Wnull-dereference flags.
-double num(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : std::nan("");
-}
-std::string str(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_string() ? it->get<std::string>() : std::string();
-}
-bool flag(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_boolean() && it->get<bool>();
-}
-long count(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<long>() : 0;
-}
+using json_fields::count;
+using json_fields::flag;
+using json_fields::num;
+using json_fields::str;
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 
 #include "silo/app/atomic_file.hpp"
 #include "silo/app/figures.hpp"
+#include "silo/app/json_fields.hpp"
 #include "silo/app/manifest.hpp"
 #include "silo/app/output_directory.hpp"
 #include "silo/app/parameters.hpp"
@@ -49,16 +50,8 @@ std::vector<std::string> split_csv(const std::string& line) {
   return fields;
 }
 
-/// A number of a JSON object (NaN when missing or not a number), without json::value's
-/// null-pointer paths that GCC's -Wnull-dereference flags.
-double num(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : nan_value;
-}
-bool flag(const nlohmann::json& j, const char* key) {
-  const auto it = j.find(key);
-  return it != j.end() && it->is_boolean() && it->get<bool>();
-}
+using json_fields::flag;
+using json_fields::num;
 
 double mean_of(const std::vector<double>& v) {
   return v.empty() ? nan_value : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
