@@ -302,6 +302,14 @@ std::pair<std::string, std::string> first_difference(const nlohmann::json& check
 
 }  // namespace
 
+std::string dem_checkpoint_commit(const std::filesystem::path& checkpoint_file) {
+  std::ifstream in(checkpoint_file, std::ios::binary);
+  if (!in) throw dem::CheckpointError("cannot read " + checkpoint_file.string());
+  dem::CheckpointReader reader(in, checkpoint_file.string());
+  reader.section("silo dem driver");  // written first by run_dem_case, before the engine's state
+  return reader.text();
+}
+
 int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   if (params.run.threads > 0) omp_set_num_threads(static_cast<int>(params.run.threads));
   SiloDemModel model = build_silo_dem_model(params);  // input errors surface here, nothing written yet

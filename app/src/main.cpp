@@ -59,6 +59,12 @@ int main(int argc, char** argv) {
       ->add_option("--threads", threads_override,
                    "OpenMP threads, replacing the deck's Run/Threads (silo validate runs each seed on one)")
       ->check(CLI::PositiveNumber);
+  double checkpoint_interval_override = 0.0;
+  dem_cmd
+      ->add_option("--checkpoint-interval", checkpoint_interval_override,
+                   "Wall-clock seconds between checkpoints, replacing the deck's Output/Checkpoint interval "
+                   "(0: none; the results do not depend on it)")
+      ->check(CLI::Range(0.0, 1e7));
 
   auto* fem_cmd = app.add_subcommand(
       "fem",
@@ -147,8 +153,23 @@ int main(int argc, char** argv) {
                          "Write into a non-empty output folder, redoing every run");
   validate_cmd
       ->add_flag("--resume", validate.resume,
-                 "Keep the runs of an interrupted validate in --out that finished, run the others")
+                 "Keep the runs of an interrupted validate in --out that finished, continue those with a "
+                 "checkpoint (same build only), run the others")
       ->excludes("--force");
+  validate_cmd
+      ->add_option("--moisture", validate.moistures,
+                   "Run only the conditions of these moisture contents, in % (comma-separated, e.g. 20,40)")
+      ->delimiter(',')
+      ->check(CLI::Range(0, 100));
+  validate_cmd
+      ->add_option("--checkpoint-interval", validate.checkpoint_interval_s,
+                   "Wall-clock seconds between each run's checkpoints (default 600; 0: none). A validate "
+                   "stopped by Ctrl-C or SIGTERM checkpoints its runs and continues with --resume")
+      ->check(CLI::Range(0.0, 1e7));
+  validate_cmd
+      ->add_option("--progress", validate.progress_interval_s,
+                   "Seconds between the status lines of the runs in progress (default 300)")
+      ->check(CLI::Range(1.0, 1e6));
 
   CLI11_PARSE(app, argc, argv);
 
@@ -168,6 +189,10 @@ int main(int argc, char** argv) {
       if (dem_cmd->count("--seed") > 0) {
         params.run.seed = seed_override;
         params.as_parsed["Run"]["Seed"] = std::to_string(seed_override);  // as the deck would hold it
+      }
+      if (dem_cmd->count("--checkpoint-interval") > 0) {
+        params.output.checkpoint_interval_s = checkpoint_interval_override;
+        params.as_parsed["Output"]["Checkpoint interval"] = std::to_string(checkpoint_interval_override);
       }
       if (dem_cmd->count("--threads") > 0) {
         params.run.threads = threads_override;

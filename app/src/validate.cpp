@@ -1,23 +1,28 @@
 #include "silo/app/validate.hpp"
 
 #include "silo/app/atomic_file.hpp"
+#include "silo/app/dem_driver.hpp"
 #include "silo/app/figures.hpp"
 #include "silo/app/json_fields.hpp"
 #include "silo/app/manifest.hpp"
 #include "silo/app/output_directory.hpp"
 #include "silo/app/parameters.hpp"
 #include "silo/app/report.hpp"
+#include "silo/app/version.hpp"
 #include "silo/coupling/dem_output.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <fcntl.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -266,8 +271,15 @@ ConditionResult combine(const Condition& c, const std::vector<RunResult>& runs, 
   return out;
 }
 
-/// Starts `silo dem` for one run; returns its pid. Its stdout and stderr go to DIR.log.
-pid_t start_run(const ValidateOptions& o, const Condition& c, const RunResult& r, bool force) {
+/// How a run is started: afresh in a new folder, afresh over what an earlier attempt left in its
+/// folder, or continued from its checkpoint.
+enum class RunStart { fresh, redo, resume };
+
+fs::path checkpoint_of(const RunResult& r) { return r.directory / "dem" / "checkpoint.bin"; }
+
+/// Starts `silo dem` for one run; returns its pid. Its stdout and stderr go to DIR.log (appended
+/// to when the run is continued, so that the log tells the whole run).
+pid_t start_run(const ValidateOptions& o, const Condition& c, const RunResult& r, RunStart how) {
   std::vector<std::string> args = {o.executable.string(),
                                    "dem",
                                    c.deck.string(),
@@ -275,14 +287,18 @@ pid_t start_run(const ValidateOptions& o, const Condition& c, const RunResult& r
                                    std::to_string(r.seed),
                                    "--threads",
                                    std::to_string(o.threads_per_run),
+                                   "--checkpoint-interval",
+                                   full(o.checkpoint_interval_s),
                                    "--out",
                                    r.directory.string()};
-  if (force) args.emplace_back("--force");
+  if (how == RunStart::redo) args.emplace_back("--force");
+  if (how == RunStart::resume) args.emplace_back("--resume");
   const std::string log = r.directory.string() + ".log";
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("silo validate: cannot start a run (fork failed)");
   if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    const int fd =
+        ::open(log.c_str(), O_WRONLY | O_CREAT | (how == RunStart::resume ? O_APPEND : O_TRUNC), 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);
       ::dup2(fd, 2);
@@ -297,6 +313,42 @@ pid_t start_run(const ValidateOptions& o, const Condition& c, const RunResult& r
   return pid;
 }
 
+/// The last progress line of a run's log ("[discharge] t = 12.3 s simulated, ..."), without its
+/// "silo: " prefix; empty before the first.
+std::string last_progress_line(const RunResult& r) {
+  std::ifstream log(r.directory.string() + ".log");
+  std::string line, last;
+  while (std::getline(log, line))
+    if (line.rfind("silo: [", 0) == 0) last = line.substr(6);
+  return last;
+}
+
+volatile std::sig_atomic_t validate_stop_signal = 0;
+extern "C" void on_validate_stop_signal(int signal_number) { validate_stop_signal = signal_number; }
+
+/// SIGINT, SIGTERM and SIGHUP ask the runs to stop at a checkpoint instead of ending validate at
+/// once; restored on leaving. (Ctrl-C reaches the runs too, as they share the terminal's process
+/// group; a signal sent to validate alone is passed on.)
+class ValidateStopGuard {
+public:
+  ValidateStopGuard() {
+    validate_stop_signal = 0;
+    struct sigaction action = {};
+    action.sa_handler = on_validate_stop_signal;
+    sigemptyset(&action.sa_mask);
+    for (std::size_t k = 0; k < signals_.size(); ++k) sigaction(signals_[k], &action, &old_[k]);
+  }
+  ~ValidateStopGuard() {
+    for (std::size_t k = 0; k < signals_.size(); ++k) sigaction(signals_[k], &old_[k], nullptr);
+  }
+  ValidateStopGuard(const ValidateStopGuard&) = delete;
+  ValidateStopGuard& operator=(const ValidateStopGuard&) = delete;
+
+private:
+  static constexpr std::array<int, 3> signals_ = {SIGINT, SIGTERM, SIGHUP};
+  std::array<struct sigaction, 3> old_ = {};
+};
+
 std::string duration_text(double s) {
   if (!std::isfinite(s) || s < 0) return "-";
   std::ostringstream out;
@@ -307,33 +359,79 @@ std::string duration_text(double s) {
   return out.str();
 }
 
-void run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
-             std::vector<RunResult>& runs) {
+/// Runs every run without a summary.json (all of them unless --resume), --jobs at a time, seed by
+/// seed. Returns 0, or the signal that stopped it (its runs stopped at a checkpoint).
+int run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
+            std::vector<RunResult>& runs) {
   std::vector<std::size_t> todo;
-  for (std::size_t i = 0; i < runs.size(); ++i)
-    if (!(o.resume && fs::exists(runs[i].directory / "dem" / "summary.json"))) todo.push_back(i);
+  std::size_t continued = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (o.resume && fs::exists(runs[i].directory / "dem" / "summary.json")) continue;
+    todo.push_back(i);
+    if (o.resume && fs::exists(checkpoint_of(runs[i]))) ++continued;
+  }
+  std::stable_sort(todo.begin(), todo.end(),
+                   [&](std::size_t a, std::size_t b) { return runs[a].seed < runs[b].seed; });
   std::cout << "silo validate: " << conditions.size() << " conditions x " << o.seeds
             << " seeds = " << runs.size() << " runs";
   if (todo.size() != runs.size())
     std::cout << " (" << runs.size() - todo.size() << " kept from an earlier run)";
+  if (continued > 0) std::cout << ", " << continued << " continued from their checkpoints";
   std::cout << ", " << o.jobs << " at a time, " << o.threads_per_run << " thread(s) each" << std::endl;
 
+  const ValidateStopGuard stop_guard;
   const auto start = std::chrono::steady_clock::now();
+  const auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  auto last_status = start;
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, done = 0;
-  while (done < todo.size()) {
-    while (running.size() < o.jobs && next < todo.size()) {
+  bool passed_on = false;  // the stop signal has been sent to the runs
+  while (done < todo.size() && !(validate_stop_signal != 0 && running.empty())) {
+    while (validate_stop_signal == 0 && running.size() < o.jobs && next < todo.size()) {
       RunResult& r = runs[todo[next++]];
-      const bool reuse_folder = fs::exists(r.directory);
-      running[start_run(o, conditions[r.condition], r, o.force || reuse_folder)] = todo[next - 1];
+      const RunStart how = o.resume && fs::exists(checkpoint_of(r)) ? RunStart::resume
+                           : o.force || fs::exists(r.directory)     ? RunStart::redo
+                                                                    : RunStart::fresh;
+      running[start_run(o, conditions[r.condition], r, how)] = todo[next - 1];
+    }
+    if (validate_stop_signal != 0 && !passed_on) {
+      for (const auto& [pid, index] : running) ::kill(pid, SIGTERM);
+      passed_on = true;
+      std::cout << "silo validate: stopping on signal " << validate_stop_signal << ": the " << running.size()
+                << " run(s) in progress write their checkpoints" << std::endl;
     }
     int status = 0;
-    const pid_t pid = ::waitpid(-1, &status, 0);
-    if (pid < 0) throw std::runtime_error("silo validate: lost track of its runs (waitpid failed)");
+    const pid_t pid = ::waitpid(-1, &status, WNOHANG);
+    if (pid < 0 && errno != EINTR)
+      throw std::runtime_error("silo validate: lost track of its runs (waitpid failed)");
+    if (pid <= 0) {
+      if (validate_stop_signal == 0 && !running.empty() &&
+          seconds_since(last_status) >= o.progress_interval_s) {
+        last_status = std::chrono::steady_clock::now();
+        for (const auto& [run_pid, index] : running) {
+          const RunResult& r = runs[index];
+          const std::string line = last_progress_line(r);
+          std::cout << "silo validate: running " << conditions[r.condition].name() << " seed " << r.seed
+                    << ": " << (line.empty() ? "starting" : line) << std::endl;
+        }
+      }
+      ::usleep(200000);  // a signal ends the sleep early
+      continue;
+    }
     const auto it = running.find(pid);
     if (it == running.end()) continue;
     RunResult& r = runs[it->second];
     running.erase(it);
+    if (validate_stop_signal != 0 && !fs::exists(r.directory / "dem" / "summary.json")) {
+      std::cout << "silo validate: " << conditions[r.condition].name() << " seed " << r.seed << ": "
+                << (fs::exists(checkpoint_of(r))
+                        ? "stopped at its checkpoint"
+                        : "stopped before its first checkpoint (--resume starts it again)")
+                << std::endl;
+      continue;
+    }
     ++done;
     const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     read_run(r);
@@ -342,7 +440,7 @@ void run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
       r.failure = "silo dem exited with " + std::to_string(code) + " (see " +
                   r.directory.filename().string() + ".log)";
     }
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double elapsed = seconds_since(start);
     const double eta = elapsed / static_cast<double>(done) * static_cast<double>(todo.size() - done);
     std::cout << "silo validate: " << done << "/" << todo.size() << " " << conditions[r.condition].name()
               << " seed " << r.seed << ": ";
@@ -354,8 +452,10 @@ void run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
       std::cout << fixed(r.flow_rate_kg_s, 3) << " kg/s, MFI " << fixed(r.mfi, 2);
     std::cout << "; elapsed " << duration_text(elapsed) << ", ETA " << duration_text(eta) << std::endl;
   }
+  if (validate_stop_signal != 0) return validate_stop_signal;
   for (RunResult& r : runs)
     if (!r.finished && r.failure.empty()) read_run(r);  // the runs kept by --resume
+  return 0;
 }
 
 std::string yes_no(bool b) { return b ? "yes" : "no"; }
@@ -687,6 +787,19 @@ int run_validation(const ValidateOptions& o) {
   std::sort(conditions.begin(), conditions.end(), [](const Condition& a, const Condition& b) {
     return std::tie(a.moisture_pct, a.orifice_mm) < std::tie(b.moisture_pct, b.orifice_mm);
   });
+  if (!o.moistures.empty()) {
+    for (const int m : o.moistures)
+      if (std::none_of(conditions.begin(), conditions.end(),
+                       [m](const Condition& c) { return c.moisture_pct == m; }))
+        throw InputError(o.cases_directory.string(), 0, "",
+                         "has no deck of " + std::to_string(m) + " % moisture (--moisture)");
+    conditions.erase(std::remove_if(conditions.begin(), conditions.end(),
+                                    [&](const Condition& c) {
+                                      return std::find(o.moistures.begin(), o.moistures.end(),
+                                                       c.moisture_pct) == o.moistures.end();
+                                    }),
+                     conditions.end());
+  }
   if (o.resume) {
     fs::create_directories(o.output_directory);
   } else {
@@ -703,6 +816,19 @@ int run_validation(const ValidateOptions& o) {
           fs::absolute(o.output_directory / "runs" / conditions[i].name() / ("seed" + std::to_string(seed)));
       runs.push_back(r);
     }
+  if (o.resume) {
+    // A checkpoint continues only with the build that wrote it (silo dem refuses another): say so
+    // now, before any run starts, rather than fail those runs one by one hours into the set.
+    for (const RunResult& r : runs) {
+      if (!fs::exists(checkpoint_of(r)) || fs::exists(r.directory / "dem" / "summary.json")) continue;
+      const std::string written_by = dem_checkpoint_commit(checkpoint_of(r));
+      if (written_by != git_commit())
+        throw OutputDirectoryError("cannot resume " + r.directory.string() +
+                                   ": its checkpoint was written by silo commit " + written_by +
+                                   ", this binary is commit " + git_commit() +
+                                   "; resume with that build, or remove the run's folder to start it again");
+    }
+  }
   for (const RunResult& r : runs) fs::create_directories(r.directory.parent_path());
 
   RunManifest manifest(o.command_line);
@@ -713,7 +839,27 @@ int run_validation(const ValidateOptions& o) {
   manifest.set("threads_per_run", o.threads_per_run);
   manifest.finish(o.output_directory / "manifest.json");
 
-  run_all(o, conditions, runs);
+  if (const int stopped_by = run_all(o, conditions, runs); stopped_by != 0) {
+    std::size_t finished = 0, checkpointed = 0;
+    for (const RunResult& r : runs) {
+      if (fs::exists(r.directory / "dem" / "summary.json"))
+        ++finished;
+      else if (fs::exists(checkpoint_of(r)))
+        ++checkpointed;
+    }
+    manifest.set("interrupted", "stopped by signal " + std::to_string(stopped_by) + ": " +
+                                    std::to_string(finished) + " of " + std::to_string(runs.size()) +
+                                    " runs finished, " + std::to_string(checkpointed) +
+                                    " at a checkpoint; continue with --resume");
+    manifest.finish(o.output_directory / "manifest.json");
+    std::string again = o.command_line;  // the same command, --resume instead of --force
+    if (const auto at = again.find(" --force"); o.force && at != std::string::npos) again.erase(at, 8);
+    std::cout << "silo validate: stopped by signal " << stopped_by << ": " << finished << " of "
+              << runs.size() << " runs finished, " << checkpointed
+              << " at a checkpoint; no table written. Continue with: " << again
+              << (o.resume ? "" : " --resume") << std::endl;
+    return 128 + stopped_by;
+  }
 
   std::vector<ConditionResult> results;
   for (std::size_t i = 0; i < conditions.size(); ++i) results.push_back(combine(conditions[i], runs, i));

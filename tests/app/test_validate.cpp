@@ -4,6 +4,7 @@
 #include "cli_support.hpp"
 
 #include <cmath>
+#include <csignal>
 #include <map>
 #include <set>
 
@@ -200,6 +201,56 @@ TEST_F(SiloCli, ValidateRefusesTwoDecksOfOneCondition) {
   const Result r = run("validate --cases " + set.string() + " --out " + result.string());
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_NE(r.output.find("is condition soy12_d40"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(result));
+}
+
+// A validate stopped by SIGTERM stops its runs at a checkpoint and writes no table; --resume
+// continues them to the table an uninterrupted validate writes (the runs resume bitwise).
+TEST_F(SiloCli, ValidateStoppedBySignalResumesItsRunsFromTheirCheckpoints) {
+  const fs::path set = dir_ / "set";
+  fs::create_directories(set);
+  fs::copy_file(source / "cases" / "validation" / "quick" / "soy12_d60.prm", set / "soy12_d60.prm");
+  const std::string common = "validate --cases " + set.string() + " --seeds 1 --checkpoint-interval 0 --out ";
+
+  const fs::path reference = dir_ / "reference";
+  const Result whole = run(common + reference.string());
+  ASSERT_EQ(whole.exit_code, 0) << whole.output;
+
+  // Signal validate once its run is stepping (its log reports the settle phase).
+  const fs::path out = dir_ / "stopped", log = dir_ / "stopped.log";
+  const fs::path run_log = out / "runs" / "soy12_d60" / "seed1.log";
+  const std::string script = std::string(SILO_EXECUTABLE) + " " + common + out.string() + " > " +
+                             log.string() + " 2>&1 & pid=$!; for i in $(seq 1200); do grep -q ': settle$' " +
+                             run_log.string() +
+                             " 2>/dev/null && break; sleep 0.05; done; kill -TERM $pid; wait $pid";
+  const int status = std::system(script.c_str());  // (std::system runs it with sh -c)
+  ASSERT_TRUE(WIFEXITED(status));
+  const std::string stopped = read(log);
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << stopped;
+  EXPECT_NE(stopped.find("soy12_d60 seed 1: stopped at its checkpoint"), std::string::npos) << stopped;
+  EXPECT_NE(stopped.find("no table written. Continue with: "), std::string::npos) << stopped;
+  EXPECT_TRUE(fs::exists(out / "runs" / "soy12_d60" / "seed1" / "dem" / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(out / "validation.csv"));
+  EXPECT_NE(read(out / "manifest.json").find("\"interrupted\""), std::string::npos);
+
+  const Result resumed = run(common + out.string() + " --resume");
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("1 continued from their checkpoints"), std::string::npos) << resumed.output;
+  EXPECT_NE(read(run_log).find("silo: resumed from"), std::string::npos) << read(run_log);
+  EXPECT_EQ(read(out / "validation.csv"), read(reference / "validation.csv"));
+  auto runs = read_table(out / "runs.csv"), reference_runs = read_table(reference / "runs.csv");
+  ASSERT_EQ(runs.size(), 1u);
+  ASSERT_EQ(reference_runs.size(), 1u);
+  runs[0].erase("wall_clock_s");
+  reference_runs[0].erase("wall_clock_s");
+  EXPECT_EQ(runs[0], reference_runs[0]);
+}
+
+TEST_F(SiloCli, ValidateRefusesAMoistureWithoutADeck) {
+  const fs::path result = dir_ / "out";
+  const Result r = run("validate --quick --moisture 12,30 --out " + result.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("has no deck of 30 % moisture (--moisture)"), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(result));
 }
 

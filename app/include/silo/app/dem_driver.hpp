@@ -47,6 +47,10 @@ struct SiloDemModel {
 };
 SiloDemModel build_silo_dem_model(const CaseParameters& params);
 
+/// The silo commit that wrote a run's checkpoint (dem/checkpoint.bin): only that build may resume
+/// it. Throws dem::CheckpointError for a file that is not a `silo dem` checkpoint.
+std::string dem_checkpoint_commit(const std::filesystem::path& checkpoint_file);
+
 /// Runs the case; returns the process exit code (0 on success, also when the silo jammed: a jam
 /// is a result, not an error).
 int run_dem_case(const CaseParameters& params, const DemRunOptions& options);

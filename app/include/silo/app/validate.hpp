@@ -8,7 +8,13 @@
 // condition without a measured row is a prediction.
 //
 // Every run is `silo dem DECK --seed S` in its own process (the executable itself), so that one
-// failed run does not end the others and `--jobs` runs share the cores. The folder DIR gets:
+// failed run does not end the others and `--jobs` runs share the cores. The runs go seed by seed
+// (seed 1 of every condition first), so that an unfinished set already has one run of each.
+//
+// Full 7 kg charges take hours a run, more than one sitting: every run writes a checkpoint every
+// --checkpoint-interval of wall clock, a validate stopped by SIGINT, SIGTERM or SIGHUP stops its
+// runs at a checkpoint (and writes no table), and `--resume` continues each run from its checkpoint
+// (to the bitwise same result) with the build that wrote it. The folder DIR gets:
 //   runs/soy<m>_d<o>/seed<S>/      each run's `silo dem` output, and its log beside it
 //   runs.csv                       one row per run
 //   validation.csv                 one row per condition: simulated (mean, sd over the seeds)
@@ -63,14 +69,20 @@ struct ValidateOptions {
   unsigned int jobs = 1;                  ///< runs at a time
   unsigned int threads_per_run = 1;       ///< each run's Run/Threads
   bool force = false;
-  bool resume = false;  ///< keep the finished runs found in DIR/runs (their summary.json), redo the rest
+  /// Keep the finished runs found in DIR/runs (their summary.json), continue the checkpointed ones
+  /// (dem/checkpoint.bin), redo the rest.
+  bool resume = false;
+  std::vector<int> moistures;          ///< only the conditions of these moistures (%); empty: all
+  double checkpoint_interval_s = 600;  ///< wall clock between each run's checkpoints; 0: none
+  double progress_interval_s = 300;    ///< wall clock between the status lines of the running runs
   std::string command_line;
 };
 
 /// Runs the validation set; prints the table. Returns 0 when every run finished (a jam is a
-/// result), 1 when a run failed (the table marks it). Throws InputError for a bad deck,
-/// MeasuredOutcomeError for a bad measured file, OutputDirectoryError for a folder in use, before
-/// any run starts.
+/// result), 1 when a run failed (the table marks it), 128 + N when signal N stopped it (the runs
+/// checkpointed, no table written). Throws InputError for a bad deck or a --moisture without one,
+/// MeasuredOutcomeError for a bad measured file, OutputDirectoryError for a folder in use or a
+/// checkpoint another build wrote, before any run starts.
 int run_validation(const ValidateOptions& options);
 
 }  // namespace silo::app
