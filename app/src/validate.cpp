@@ -297,6 +297,9 @@ pid_t start_run(const ValidateOptions& o, const Condition& c, const RunResult& r
   const pid_t pid = ::fork();
   if (pid < 0) throw std::runtime_error("silo validate: cannot start a run (fork failed)");
   if (pid == 0) {
+    // A process group of its own: a Ctrl-C or a group kill reaches validate alone, which passes
+    // one SIGTERM on (silo dem takes a second signal as "end at once, no checkpoint").
+    ::setpgid(0, 0);
     const int fd =
         ::open(log.c_str(), O_WRONLY | O_CREAT | (how == RunStart::resume ? O_APPEND : O_TRUNC), 0644);
     if (fd >= 0) {
@@ -310,6 +313,7 @@ pid_t start_run(const ValidateOptions& o, const Condition& c, const RunResult& r
     ::execv(argv[0], argv.data());
     ::_exit(127);
   }
+  ::setpgid(pid, pid);  // (also here: the group must exist before a signal is passed on)
   return pid;
 }
 
@@ -324,15 +328,21 @@ std::string last_progress_line(const RunResult& r) {
 }
 
 volatile std::sig_atomic_t validate_stop_signal = 0;
-extern "C" void on_validate_stop_signal(int signal_number) { validate_stop_signal = signal_number; }
+volatile std::sig_atomic_t validate_stop_signals = 0;  ///< how many have come
+extern "C" void on_validate_stop_signal(int signal_number) {
+  if (validate_stop_signal == 0) validate_stop_signal = signal_number;
+  validate_stop_signals = validate_stop_signals + 1;
+}
 
 /// SIGINT, SIGTERM and SIGHUP ask the runs to stop at a checkpoint instead of ending validate at
-/// once; restored on leaving. (Ctrl-C reaches the runs too, as they share the terminal's process
-/// group; a signal sent to validate alone is passed on.)
+/// once; restored on leaving. The runs are in process groups of their own, so validate passes each
+/// signal on as one SIGTERM: the first stops them at a checkpoint, a second ends them at once, as
+/// it does a `silo dem` run in a terminal.
 class ValidateStopGuard {
 public:
   ValidateStopGuard() {
     validate_stop_signal = 0;
+    validate_stop_signals = 0;
     struct sigaction action = {};
     action.sa_handler = on_validate_stop_signal;
     sigemptyset(&action.sa_mask);
@@ -387,7 +397,7 @@ int run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
   auto last_status = start;
   std::map<pid_t, std::size_t> running;
   std::size_t next = 0, done = 0;
-  bool passed_on = false;  // the stop signal has been sent to the runs
+  std::sig_atomic_t passed_on = 0;  // the stop signals sent on to the runs
   while (done < todo.size() && !(validate_stop_signal != 0 && running.empty())) {
     while (validate_stop_signal == 0 && running.size() < o.jobs && next < todo.size()) {
       RunResult& r = runs[todo[next++]];
@@ -396,11 +406,15 @@ int run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
                                                                     : RunStart::fresh;
       running[start_run(o, conditions[r.condition], r, how)] = todo[next - 1];
     }
-    if (validate_stop_signal != 0 && !passed_on) {
+    if (passed_on < validate_stop_signals) {
       for (const auto& [pid, index] : running) ::kill(pid, SIGTERM);
-      passed_on = true;
-      std::cout << "silo validate: stopping on signal " << validate_stop_signal << ": the " << running.size()
-                << " run(s) in progress write their checkpoints" << std::endl;
+      std::cout << "silo validate: "
+                << (passed_on == 0
+                        ? "stopping on signal " + std::to_string(validate_stop_signal) + ": the " +
+                              std::to_string(running.size()) + " run(s) in progress write their checkpoints"
+                        : "a second signal: the runs end at once, from their last checkpoints")
+                << std::endl;
+      passed_on = validate_stop_signals;
     }
     int status = 0;
     const pid_t pid = ::waitpid(-1, &status, WNOHANG);

@@ -3,6 +3,8 @@
 // refusals of bad input.
 #include "cli_support.hpp"
 
+#include <fcntl.h>
+
 #include <cmath>
 #include <csignal>
 #include <map>
@@ -205,7 +207,11 @@ TEST_F(SiloCli, ValidateRefusesTwoDecksOfOneCondition) {
 }
 
 // A validate stopped by SIGTERM stops its runs at a checkpoint and writes no table; --resume
-// continues them to the table an uninterrupted validate writes (the runs resume bitwise).
+// continues them to the table an uninterrupted validate writes (the runs resume bitwise). The
+// signal goes to validate's whole process group, as Ctrl-C and `timeout` send it: the runs must
+// still get it once (silo dem takes a second signal as "end at once, without a checkpoint"). Two
+// signals sent together often merge into one before silo dem sees them, so this test does not
+// always catch validate passing on a signal its runs already had; it does catch a lost one.
 TEST_F(SiloCli, ValidateStoppedBySignalResumesItsRunsFromTheirCheckpoints) {
   const fs::path set = dir_ / "set";
   fs::create_directories(set);
@@ -216,14 +222,31 @@ TEST_F(SiloCli, ValidateStoppedBySignalResumesItsRunsFromTheirCheckpoints) {
   const Result whole = run(common + reference.string());
   ASSERT_EQ(whole.exit_code, 0) << whole.output;
 
-  // Signal validate once its run is stepping (its log reports the settle phase).
+  // Signal validate's whole process group (one of its own, so that the signal spares this test)
+  // once its run is stepping (its log reports the settle phase).
   const fs::path out = dir_ / "stopped", log = dir_ / "stopped.log";
   const fs::path run_log = out / "runs" / "soy12_d60" / "seed1.log";
-  const std::string script = std::string(SILO_EXECUTABLE) + " " + common + out.string() + " > " +
-                             log.string() + " 2>&1 & pid=$!; for i in $(seq 1200); do grep -q ': settle$' " +
-                             run_log.string() +
-                             " 2>/dev/null && break; sleep 0.05; done; kill -TERM $pid; wait $pid";
-  const int status = std::system(script.c_str());  // (std::system runs it with sh -c)
+  std::vector<std::string> args = {
+      SILO_EXECUTABLE,         "validate", "--cases", set.string(), "--seeds", "1",
+      "--checkpoint-interval", "0",        "--out",   out.string()};
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  ::setpgid(pid, pid);
+  for (int i = 0; i < 1200 && read(run_log).find(": settle\n") == std::string::npos; ++i) ::usleep(50000);
+  ::kill(-pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status));
   const std::string stopped = read(log);
   EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << stopped;
