@@ -302,6 +302,13 @@ std::pair<std::string, std::string> first_difference(const nlohmann::json& check
 
 }  // namespace
 
+std::string deck_difference(const nlohmann::json& run_parameters, const nlohmann::json& deck) {
+  const auto [entry, how] =
+      first_difference(nlohmann::json::parse(results_relevant_parameters(run_parameters)),
+                       nlohmann::json::parse(results_relevant_parameters(deck)));
+  return entry.empty() ? std::string() : entry + ": " + how;
+}
+
 std::string dem_checkpoint_commit(const std::filesystem::path& checkpoint_file) {
   std::ifstream in(checkpoint_file, std::ios::binary);
   if (!in) throw dem::CheckpointError("cannot read " + checkpoint_file.string());

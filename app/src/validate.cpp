@@ -843,6 +843,28 @@ int run_validation(const ValidateOptions& o) {
                                    "; resume with that build, or remove the run's folder to start it again");
     }
   }
+  if (o.resume) {
+    // A finished run is kept only if it ran the deck as it is now: a validation set whose decks
+    // changed since (a new fit) must not mix runs of two parameter sets in one table.
+    for (const RunResult& r : runs) {
+      if (!fs::exists(r.directory / "dem" / "summary.json")) continue;
+      const fs::path manifest_file = r.directory / "manifest.json";
+      nlohmann::json manifest_json;
+      if (std::ifstream in(manifest_file); in) manifest_json = nlohmann::json::parse(in, nullptr, false);
+      const auto parameters =
+          manifest_json.is_object() ? manifest_json.find("parameters") : manifest_json.end();
+      if (!manifest_json.is_object() || parameters == manifest_json.end())
+        throw OutputDirectoryError("cannot keep the finished run " + r.directory.string() + ": " +
+                                   manifest_file.string() + " does not say which deck it ran");
+      nlohmann::json deck = conditions[r.condition].params.as_parsed;
+      deck["Run"]["Seed"] = std::to_string(r.seed);  // as `silo dem --seed` writes it
+      if (const std::string difference = deck_difference(*parameters, deck); !difference.empty())
+        throw OutputDirectoryError("cannot keep the finished run " + r.directory.string() +
+                                   ": it ran another deck than " + conditions[r.condition].deck.string() +
+                                   " (" + difference +
+                                   "); remove its folder to run it again, or --force to redo every run");
+    }
+  }
   for (const RunResult& r : runs) fs::create_directories(r.directory.parent_path());
 
   RunManifest manifest(o.command_line);

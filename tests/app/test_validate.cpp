@@ -267,6 +267,18 @@ TEST_F(SiloCli, ValidateStoppedBySignalResumesItsRunsFromTheirCheckpoints) {
   runs[0].erase("wall_clock_s");
   reference_runs[0].erase("wall_clock_s");
   EXPECT_EQ(runs[0], reference_runs[0]);
+
+  // A deck changed since (a new fit) does not keep the runs of the old one.
+  std::string deck = read(set / "soy12_d60.prm");
+  const std::string entry = "set Friction         = ";  // Particle-particle's, the first
+  const std::size_t at = deck.find(entry);
+  ASSERT_NE(at, std::string::npos);
+  deck.replace(at + entry.size(), deck.find('\n', at) - at - entry.size(), "0.3");
+  std::ofstream(set / "soy12_d60.prm") << deck;
+  const Result stale = run(common + out.string() + " --resume");
+  EXPECT_EQ(stale.exit_code, 3) << stale.output;
+  EXPECT_NE(stale.output.find("it ran another deck than"), std::string::npos) << stale.output;
+  EXPECT_NE(stale.output.find("(Particle-particle/Friction: "), std::string::npos) << stale.output;
 }
 
 TEST_F(SiloCli, ValidateRefusesAMoistureWithoutADeck) {

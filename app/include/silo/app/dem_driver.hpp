@@ -51,6 +51,11 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params);
 /// it. Throws dem::CheckpointError for a file that is not a `silo dem` checkpoint.
 std::string dem_checkpoint_commit(const std::filesystem::path& checkpoint_file);
 
+/// Where a run's deck (its manifest.json's "parameters") differs from `deck` (a deck's as_parsed) in
+/// an entry that can change the results: "Section/Entry: how"; empty when they agree. Run/Threads,
+/// Run/Progress interval and Output/Checkpoint interval do not count.
+std::string deck_difference(const nlohmann::json& run_parameters, const nlohmann::json& deck);
+
 /// Runs the case; returns the process exit code (0 on success, also when the silo jammed: a jam
 /// is a result, not an error).
 int run_dem_case(const CaseParameters& params, const DemRunOptions& options);
