@@ -59,6 +59,37 @@ def window_mean(samples, column, window):
     return sum(v) / len(v) if v else float("nan")
 
 
+def mass_profile(run_dir):
+    """dem/mass.csv as two lists: the time since the gate opened (s) and the mass discharged (kg)."""
+    rows = read_csv(os.path.join(run_dir, "dem", "mass.csv"))
+    return [float(r["time_s"]) for r in rows], [float(r["discharged_kg"]) for r in rows]
+
+
+def time_of_discharged(times, masses, m):
+    """When the load cell first read `m` kg, interpolated linearly between its samples; None if never."""
+    for i in range(1, len(masses)):
+        if masses[i] >= m:
+            if masses[i] <= masses[i - 1]:
+                return times[i]
+            return times[i - 1] + (m - masses[i - 1]) / (masses[i] - masses[i - 1]) * (times[i] - times[i - 1])
+    return None
+
+
+def rate_by_discharged_share(times, masses, windows=10):
+    """The flow rate (kg/s) in `windows` equal shares of the discharged mass, first to last: share k
+    runs from k / windows to (k + 1) / windows of the final reading, and its rate is its mass over
+    the time the load cell took to pass it. A constant rate, the steady discharge of a bed whose
+    weight the walls carry (Janssen), gives equal shares; a rate that falls share by share is a
+    discharge driven by the head, as a liquid's (Torricelli)."""
+    total = masses[-1] if masses else 0.0
+    if total <= 0:
+        return []
+    # (min: total * k / windows may round above the last reading, which the cell never reached)
+    edges = [time_of_discharged(times, masses, min(total * k / windows, total)) for k in range(windows + 1)]
+    return [total / windows / (b - a) if a is not None and b is not None and b > a else float("nan")
+            for a, b in zip(edges, edges[1:])]
+
+
 def outcome(s, legacy_residue_fraction=0.01):
     """How the run ended, as its summary says it (the binary applies Procedure/Jam residue fraction):
     residue (flow stopped with a few beans left), jammed, emptied or time-limit. Where the summary

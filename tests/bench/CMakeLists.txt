@@ -8,3 +8,8 @@ set_tests_properties(bench.silo_results PROPERTIES LABELS bench ENVIRONMENT PYTH
 add_test(NAME bench.friction_scan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_friction_scan.sh ${PROJECT_SOURCE_DIR}
                                           ${CMAKE_BINARY_DIR})
 set_tests_properties(bench.friction_scan PROPERTIES LABELS bench)
+# bench/validation-campaign's parking: two 18 s sittings on the 12 % full decks, the second from an
+# empty folder continuing the first's parked runs (about a minute, both cores).
+add_test(NAME bench.validation_campaign COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_validation_campaign.sh
+                                                ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(bench.validation_campaign PROPERTIES LABELS bench RUN_SERIAL TRUE)

@@ -47,6 +47,36 @@ class Windows(unittest.TestCase):
         self.assertNotEqual(v, v)
 
 
+class RateAlongTheDischarge(unittest.TestCase):
+    def test_a_linear_mass_profile_has_one_rate_in_every_share(self):
+        times = [0.01 * k for k in range(1001)]
+        masses = [0.7 * t for t in times]  # 0.7 kg/s for 10 s
+        rates = silo_results.rate_by_discharged_share(times, masses)
+        self.assertEqual(len(rates), 10)
+        for w in rates:
+            self.assertAlmostEqual(w, 0.7, places=9)
+
+    def test_a_head_driven_discharge_falls_as_the_root_of_the_mass_left(self):
+        # Torricelli: dm/dt = k sqrt(M - m), so the mass left is (sqrt(M) - k t / 2)^2 and the load cell
+        # reads x kg at t(x) = 2 (sqrt(M) - sqrt(M - x)) / k: each share's mean rate in closed form.
+        M, k = 7.0, 0.3
+        t_empty = 2 * math.sqrt(M) / k
+        times = [t_empty * j / 20000 for j in range(20001)]
+        masses = [M - (math.sqrt(M) - k * t / 2) ** 2 for t in times]
+        rates = silo_results.rate_by_discharged_share(times, masses, windows=5)
+
+        def t_of(x):
+            return 2 * (math.sqrt(M) - math.sqrt(M - x)) / k
+
+        for j, w in enumerate(rates):
+            a, b = M * j / 5, M * (j + 1) / 5
+            self.assertAlmostEqual(w, (b - a) / (t_of(b) - t_of(a)), delta=1e-3 * w)
+        self.assertGreater(rates[0] / rates[3], 1.5)  # the first share runs far faster than the fourth
+
+    def test_no_discharge_has_no_shares(self):
+        self.assertEqual(silo_results.rate_by_discharged_share([0.0, 1.0], [0.0, 0.0]), [])
+
+
 class Outcome(unittest.TestCase):
     base = {"jammed": False, "emptied": True, "remaining_count": 0, "remaining_mass_kg": 0.0, "charged_mass_kg": 7.0}
 

@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# bench/validation-campaign's parking: a sitting stopped at its budget packs each unfinished run
+# (checkpoint, partial outputs, log) into RECORD/parked/; a sitting on a "new machine" (an empty
+# OUT, the same RECORD) unpacks them and the runs continue from their checkpoints, further on in
+# simulated time; --park-only packs without a sitting; contradicting options are refused.
+# Two sittings of 18 s on the 12 % full decks, two runs at a time (about a minute).
+#   test_validation_campaign.sh SOURCE_DIR BUILD_DIR
+# The campaign runs only a clean build of a commit: run it on a build of a checkout without changes.
+set -euo pipefail
+src=$1 build=$2
+work=$(mktemp -d /tmp/silo-campaign-test-XXXXXX)
+trap 'rm -rf "$work"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+short=$(git -C "$src" rev-parse --short=12 HEAD)
+built=$("$build/bin/silo" --version)
+[[ $built == *"(commit $short)" ]] ||
+  fail "this test needs the build of a checkout without changes (the campaign refuses others): $built, HEAD $short"
+export SILO_CAMPAIGN_CACHE=$work/cache
+mkdir -p "$SILO_CAMPAIGN_CACHE/$short/bin"
+ln -s "$build/bin/silo" "$SILO_CAMPAIGN_CACHE/$short/bin/silo"
+campaign=$src/bench/validation-campaign
+simulated() { grep -o 't = [0-9.]* s simulated' "$1" | tail -1 | grep -o '[0-9.]*'; }
+
+# Sitting 1: stopped at its budget, its two runs parked.
+"$campaign" --commit HEAD --out "$work/out1" --record "$work/record" --moisture 12 --jobs 2 --hours 0.005 \
+  > "$work/sitting1.txt" 2>&1 || fail "sitting 1 exited $?: $(tail -5 "$work/sitting1.txt")"
+for run in soy12_d40_seed1 soy12_d50_seed1; do
+  [[ -f $work/record/parked/$run.tar.xz ]] || fail "sitting 1 did not park $run: $(tail -8 "$work/sitting1.txt")"
+done
+[[ $(ls "$work/record/parked" | wc -l) -eq 2 ]] || fail "parked more than the two runs: $(ls "$work/record/parked")"
+grep -q 'parked in' "$work/sitting1.txt" || fail "sitting 1 does not say where it parked: $(tail -2 "$work/sitting1.txt")"
+t1=$(simulated "$work/out1/runs/soy12_d40/seed1.log")
+[[ -n $t1 ]] || fail "sitting 1's soy12_d40 run printed no progress"
+
+# Sitting 2, another machine: OUT is empty; the parked runs are unpacked and continue.
+"$campaign" --commit HEAD --out "$work/out2" --record "$work/record" --moisture 12 --jobs 2 --hours 0.005 \
+  > "$work/sitting2.txt" 2>&1 || fail "sitting 2 exited $?: $(tail -5 "$work/sitting2.txt")"
+grep -q 'soy12_d40/seed1 unpacked from' "$work/sitting2.txt" || fail "sitting 2 did not unpack: $(head -5 "$work/sitting2.txt")"
+grep -q '2 continued from their checkpoints' "$work/sitting2.txt" ||
+  fail "sitting 2's runs did not continue from their checkpoints: $(grep 'silo validate:' "$work/sitting2.txt" | head -3)"
+t2=$(simulated "$work/out2/runs/soy12_d40/seed1.log")
+awk -v a="$t1" -v b="$t2" 'BEGIN { exit !(b > a) }' || fail "soy12_d40 did not get further: t = $t1 s, then $t2 s"
+
+# --park-only packs without a sitting; --park-only with --no-park is refused.
+rm -rf "$work/record/parked"
+"$campaign" --commit HEAD --out "$work/out2" --record "$work/record" --park-only > "$work/park.txt" 2>&1 ||
+  fail "--park-only exited $?: $(cat "$work/park.txt")"
+[[ -f $work/record/parked/soy12_d50_seed1.tar.xz ]] || fail "--park-only did not park: $(cat "$work/park.txt")"
+[[ ! -f $work/out2/campaign.log || $(grep -c '^# .* sitting of' "$work/out2/campaign.log") -eq 1 ]] ||
+  fail "--park-only started a sitting"
+if "$campaign" --commit HEAD --out "$work/out2" --park-only --no-park > /dev/null 2>&1; then
+  fail "--park-only --no-park was accepted"
+fi
+echo "validation-campaign: all checks passed"
