@@ -2,7 +2,8 @@
 # bench/validation-campaign's parking: a sitting stopped at its budget packs each unfinished run
 # (checkpoint, partial outputs, log) into RECORD/parked/; a sitting on a "new machine" (an empty
 # OUT, the same RECORD) unpacks them and the runs continue from their checkpoints, further on in
-# simulated time; --park-only packs without a sitting; contradicting options are refused.
+# simulated time; --park-only packs without a sitting; contradicting options are refused. The
+# sittings run the decks with an entry replaced (--vary, as a point of a fit does) and one seed.
 # Two sittings of 18 s on the 12 % full decks, two runs at a time (about a minute).
 #   test_validation_campaign.sh SOURCE_DIR BUILD_DIR
 # The campaign runs only a clean build of a commit: run it on a build of a checkout without changes.
@@ -24,17 +25,21 @@ simulated() { grep -o 't = [0-9.]* s simulated' "$1" | tail -1 | grep -o '[0-9.]
 
 # Sitting 1: stopped at its budget, its two runs parked.
 "$campaign" --commit HEAD --out "$work/out1" --record "$work/record" --moisture 12 --jobs 2 --hours 0.005 \
+  --seeds 1 --vary 'Particle-particle/Friction=0.3' \
   > "$work/sitting1.txt" 2>&1 || fail "sitting 1 exited $?: $(tail -5 "$work/sitting1.txt")"
 for run in soy12_d40_seed1 soy12_d50_seed1; do
   [[ -f $work/record/parked/$run.tar.xz ]] || fail "sitting 1 did not park $run: $(tail -8 "$work/sitting1.txt")"
 done
 [[ $(ls "$work/record/parked" | wc -l) -eq 2 ]] || fail "parked more than the two runs: $(ls "$work/record/parked")"
 grep -q 'parked in' "$work/sitting1.txt" || fail "sitting 1 does not say where it parked: $(tail -2 "$work/sitting1.txt")"
+grep -A12 '^subsection Particle-particle' "$work/out1/cases/soy12_d40.prm" | grep -q '^  set Friction = 0.3$' ||
+  fail "--vary did not set the bean-on-bean friction of the decks in OUT/cases"
 t1=$(simulated "$work/out1/runs/soy12_d40/seed1.log")
 [[ -n $t1 ]] || fail "sitting 1's soy12_d40 run printed no progress"
 
 # Sitting 2, another machine: OUT is empty; the parked runs are unpacked and continue.
 "$campaign" --commit HEAD --out "$work/out2" --record "$work/record" --moisture 12 --jobs 2 --hours 0.005 \
+  --seeds 1 --vary 'Particle-particle/Friction=0.3' \
   > "$work/sitting2.txt" 2>&1 || fail "sitting 2 exited $?: $(tail -5 "$work/sitting2.txt")"
 grep -q 'soy12_d40/seed1 unpacked from' "$work/sitting2.txt" || fail "sitting 2 did not unpack: $(head -5 "$work/sitting2.txt")"
 grep -q '2 continued from their checkpoints' "$work/sitting2.txt" ||
@@ -52,4 +57,9 @@ rm -rf "$work/record/parked"
 if "$campaign" --commit HEAD --out "$work/out2" --park-only --no-park > /dev/null 2>&1; then
   fail "--park-only --no-park was accepted"
 fi
+if "$campaign" --commit HEAD --out "$work/out3" --vary 'Bogus/Entry=1' > "$work/bogus.txt" 2>&1; then
+  fail "--vary of an entry the decks lack was accepted"
+fi
+grep -q "sets no 'Bogus/Entry'" "$work/bogus.txt" || fail "the refused --vary does not say why: $(cat "$work/bogus.txt")"
+[[ ! -e $work/out3 ]] || fail "a refused --vary wrote $work/out3"
 echo "validation-campaign: all checks passed"
