@@ -31,6 +31,8 @@ for run in soy12_d40_seed1 soy12_d50_seed1; do
   [[ -f $work/record/parked/$run.tar.xz ]] || fail "sitting 1 did not park $run: $(tail -8 "$work/sitting1.txt")"
 done
 [[ $(ls "$work/record/parked" | wc -l) -eq 2 ]] || fail "parked more than the two runs: $(ls "$work/record/parked")"
+# One SIGTERM reaches silo validate at the budget: a second would end the runs without a checkpoint.
+if grep -q 'a second signal' "$work/sitting1.txt"; then fail "silo validate got the budget's SIGTERM twice"; fi
 grep -q 'parked in' "$work/sitting1.txt" || fail "sitting 1 does not say where it parked: $(tail -2 "$work/sitting1.txt")"
 grep -A12 '^subsection Particle-particle' "$work/out1/cases/soy12_d40.prm" | grep -q '^  set Friction = 0.3$' ||
   fail "--vary did not set the bean-on-bean friction of the decks in OUT/cases"
