@@ -16,6 +16,7 @@ packages=(
   gnuplot-nox         # the SVG plots of the load-case report (silo run, silo check)
   chromium            # the report test renders the page headless
   python3             # the bench scripts that tabulate runs, and their test
+  xz-utils            # the parked-run archives of bench/validation-campaign and its test
 )
 
 missing=()
