@@ -90,6 +90,44 @@ def rate_by_discharged_share(times, masses, windows=10):
             for a, b in zip(edges, edges[1:])]
 
 
+def deck_entry(parameters, path):
+    """The value (a string, as the deck spells it) of the entry `path` ("Section/Entry",
+    "Section/Subsection/Entry") in a run manifest's "parameters"; None if the deck has no such entry."""
+    node = parameters
+    for part in path.split("/"):
+        if not isinstance(node, dict) or part not in node:
+            return None
+        node = node[part]
+    return None if isinstance(node, dict) else node
+
+
+def campaign_runs(folder):
+    """The runs of a `silo validate` folder (a bench/validation-campaign OUT, or the record of one
+    in results/validation/): folder/runs/<condition>/seed<k>/, sorted, each as a dict with
+    condition, seed, run_dir, parameters (the manifest's deck) and summary (None while the run has
+    not finished: a run at its checkpoint has no dem/summary.json yet). A run folder without a
+    manifest is one that never started, and is left out."""
+    runs_dir = os.path.join(folder, "runs")
+    if not os.path.isdir(runs_dir):
+        raise FileNotFoundError(f"{folder}: no runs/ folder (not a silo validate output folder)")
+    out = []
+    for condition in sorted(os.listdir(runs_dir)):
+        cdir = os.path.join(runs_dir, condition)
+        if not os.path.isdir(cdir):
+            continue
+        for name in sorted(os.listdir(cdir)):
+            run_dir = os.path.join(cdir, name)
+            manifest = os.path.join(run_dir, "manifest.json")
+            if not (name.startswith("seed") and name[4:].isdigit() and os.path.isfile(manifest)):
+                continue
+            with open(manifest) as f:
+                m = json.load(f)
+            has_summary = os.path.isfile(os.path.join(run_dir, "dem", "summary.json"))
+            out.append({"condition": condition, "seed": int(name[4:]), "run_dir": run_dir,
+                        "parameters": m.get("parameters", {}), "summary": summary(run_dir) if has_summary else None})
+    return out
+
+
 def outcome(s, legacy_residue_fraction=0.01):
     """How the run ended, as its summary says it (the binary applies Procedure/Jam residue fraction):
     residue (flow stopped with a few beans left), jammed, emptied or time-limit. Where the summary

@@ -4,6 +4,9 @@ find_program(SILO_PYTHON3 python3 REQUIRED)
 add_test(NAME bench.silo_results COMMAND ${SILO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_silo_results.py)
 # PYTHONDONTWRITEBYTECODE: the test imports modules from the source tree and must not write there.
 set_tests_properties(bench.silo_results PROPERTIES LABELS bench ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+# bench/calibrate's friction fit on made-up grid points with a closed-form optimum (about 2 s).
+add_test(NAME bench.calibrate COMMAND ${SILO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_calibrate.py)
+set_tests_properties(bench.calibrate PROPERTIES LABELS bench ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 # bench/friction-scan on a 40-bean deck (a few seconds): combinations, the table, refusals.
 add_test(NAME bench.friction_scan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_friction_scan.sh ${PROJECT_SOURCE_DIR}
                                           ${CMAKE_BINARY_DIR})

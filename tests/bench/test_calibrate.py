@@ -1,0 +1,155 @@
+"""bench/calibrate, the validation procedure's friction fit (cases/validation/README.md step 3), on
+made-up grid points whose flow rate is linear in the friction, so that the fit has a closed form:
+with W_sim(mu, D) = W0(D) (1 - 2 mu) and the measured W(D) = W0(D) (1 - 2 mu*), the objective
+sum_D ln(W_sim / W_meas)^2 is zero at mu* alone, and the fit must find it between the grid points.
+The grid points are written as `silo validate` folders (runs/<condition>/seed<k>/ with a manifest
+and a summary), as bench/validation-campaign leaves them, and as a friction-scan table."""
+import copy
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import unittest
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+CALIBRATE = os.path.join(ROOT, "bench", "calibrate")
+W0 = {40: 0.5, 50: 0.9, 60: 1.5}  # kg/s at friction 0
+MU_STAR = 0.13
+
+DECK = {"Bean": {"Moisture content": "12", "Density": "1200"},
+        "Geometry": {"Orifice diameter": "0.040", "Hopper angle": "55"},
+        "Particle-particle": {"Friction": "0", "Restitution": "0.434"},
+        "Procedure": {"Jam time": "2"}}
+
+
+def rate(mu, d):
+    return W0[d] * (1 - 2 * mu)
+
+
+def write_measured(folder, jam_40=False):
+    path = os.path.join(folder, "measured.csv")
+    with open(path, "w") as f:
+        f.write("# made up: the rates of the closed form at the friction MU_STAR\n")
+        f.write("moisture_pct,orifice_mm,jammed,flow_rate_kg_s\n")
+        for d in W0:
+            jammed = jam_40 and d == 40
+            f.write(f"12,{d},{'yes' if jammed else 'no'},{'' if jammed else rate(MU_STAR, d)}\n")
+    return path
+
+
+def write_campaign(folder, mu, jammed=(), unfinished=(), seeds=(1,), change=None, moisture="12"):
+    """One grid point as a silo validate folder: every orifice, the given seeds."""
+    for d in W0:
+        for seed in seeds:
+            run = os.path.join(folder, "runs", f"soy12_d{d}", f"seed{seed}")
+            os.makedirs(os.path.join(run, "dem"))
+            deck = copy.deepcopy(DECK)
+            deck["Particle-particle"]["Friction"] = f"{mu:g}"
+            deck["Geometry"]["Orifice diameter"] = f"{d / 1000:.3f}"
+            deck["Bean"]["Moisture content"] = moisture
+            if change:
+                section, entry, value = change
+                deck[section][entry] = value
+            with open(os.path.join(run, "manifest.json"), "w") as f:
+                json.dump({"parameters": deck, "seed": seed}, f)
+            if (d, seed) in unfinished:
+                continue  # a run at its checkpoint: no summary yet
+            jam = (d, seed) in jammed
+            s = {"flow_rate_kg_s": 0.0 if jam else rate(mu, d) * (1 + 0.01 * (seed - 1)), "jammed": jam,
+                 "emptied": not jam, "remaining_count": 100 if jam else 0, "remaining_mass_kg": 1.0 if jam else 0.0,
+                 "charged_mass_kg": 7.0, "stopped_with_residue": False}
+            with open(os.path.join(run, "dem", "summary.json"), "w") as f:
+                json.dump(s, f)
+    return folder
+
+
+def calibrate(*args):
+    p = subprocess.run([sys.executable, CALIBRATE, "--moisture", "12", *args], capture_output=True, text=True)
+    fit = [json.loads(line[5:]) for line in p.stdout.splitlines() if line.startswith("fit: ")]
+    return p.returncode, fit[0] if fit else None, p.stdout + p.stderr
+
+
+class FitOnCampaigns(unittest.TestCase):
+    def setUp(self):
+        self.tmp = tempfile.TemporaryDirectory()
+        self.dir = self.tmp.name
+
+    def tearDown(self):
+        self.tmp.cleanup()
+
+    def point(self, mu, **kw):
+        return write_campaign(os.path.join(self.dir, f"mu{mu:g}"), mu, **kw)
+
+    def test_the_fit_finds_the_friction_of_the_closed_form_between_grid_points(self):
+        measured = write_measured(self.dir)
+        rc, fit, out = calibrate("--measured", measured, *(self.point(mu) for mu in (0.0, 0.1, 0.2)))
+        self.assertEqual(rc, 0, out)
+        self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011, msg=out)  # the search's 1/100 of a segment
+        self.assertLess(fit["objective"], 1e-4)
+        self.assertFalse(fit["on_edge"])
+        for d in ("40", "50", "60"):
+            self.assertAlmostEqual(fit["ratio_to_measured"][d], 1.0, delta=0.01)
+
+    def test_a_measured_jam_rules_out_the_frictions_that_flow(self):
+        # The study saw 40 mm jam; the model jams it (both seeds) from friction 0.2 on. The rates of
+        # 50 and 60 mm point at 0.13, but only 0.2 and above are admissible: the fit is 0.2, on the edge.
+        measured = write_measured(self.dir, jam_40=True)
+        points = [self.point(0.1, seeds=(1, 2)),
+                  self.point(0.2, seeds=(1, 2), jammed={(40, 1), (40, 2)}),
+                  self.point(0.3, seeds=(1, 2), jammed={(40, 1), (40, 2)})]
+        rc, fit, out = calibrate("--measured", measured, *points)
+        self.assertEqual(rc, 0, out)
+        self.assertEqual(fit["admissible"], [0.2, 0.3])
+        self.assertAlmostEqual(fit["friction"], 0.2, delta=1e-9)
+        self.assertTrue(fit["on_edge"])
+        self.assertIn("the measured jams rule out the frictions below it", out)
+
+    def test_a_jam_in_one_seed_of_two_decides_for_the_jam(self):
+        measured = write_measured(self.dir, jam_40=True)
+        rc, fit, out = calibrate("--measured", measured, self.point(0.1, seeds=(1, 2), jammed={(40, 2)}))
+        self.assertEqual(fit["admissible"], [0.1], out)
+        self.assertIn(f"{rate(0.1, 40):.3f} (nan, 2, 1)", out)  # the flowing seed's rate, 2 seeds, 1 jammed
+
+    def test_a_campaign_and_a_friction_scan_table_make_one_grid(self):
+        measured = write_measured(self.dir)
+        scan = os.path.join(self.dir, "scan.csv")
+        with open(scan, "w") as f:
+            f.write("# bench/friction-scan\nrun,Particle-particle/Friction,Geometry/Orifice diameter,seed,"
+                    "flow_rate_kg_s,jammed,outcome\n")
+            for d in W0:
+                f.write(f"r{d},0.2,{d / 1000:.3f},1,{rate(0.2, d)},no,emptied\n")
+        rc, fit, out = calibrate("--measured", measured, self.point(0.1), scan)
+        self.assertEqual(rc, 0, out)
+        self.assertEqual(fit["grid"], [0.1, 0.2])
+        self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011)
+
+    def test_an_unfinished_run_is_left_out_and_its_grid_point_refused(self):
+        measured = write_measured(self.dir)
+        rc, fit, out = calibrate("--measured", measured, self.point(0.0), self.point(0.1, unfinished={(60, 1)}))
+        self.assertNotEqual(rc, 0)
+        self.assertIn("soy12_d60 seed 1 has not finished", out)
+        self.assertIn("no run at (friction, orifice mm) [(0.1, 60)]", out)
+
+    def test_grid_points_of_different_decks_are_refused(self):
+        measured = write_measured(self.dir)
+        rc, fit, out = calibrate("--measured", measured, self.point(0.0),
+                                 self.point(0.1, change=("Procedure", "Jam time", "1")))
+        self.assertNotEqual(rc, 0)
+        self.assertIn("in more than the friction and the orifice: Procedure/Jam time", out)
+        self.assertIsNone(fit)
+
+    def test_a_campaign_of_another_moisture_is_refused(self):
+        measured = write_measured(self.dir)
+        rc, fit, out = calibrate("--measured", measured, self.point(0.0, moisture="60"))
+        self.assertNotEqual(rc, 0)
+        self.assertIn("is a 60 % deck, not 12 %", out)
+
+    def test_a_folder_without_runs_is_refused(self):
+        rc, fit, out = calibrate("--measured", write_measured(self.dir), self.dir)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("no runs/ folder", out)
+
+
+if __name__ == "__main__":
+    unittest.main()
