@@ -4,6 +4,7 @@
 #include "silo/app/manifest.hpp"
 #include "silo/app/output_directory.hpp"
 #include "silo/app/particle_vtk_writer.hpp"
+#include "silo/app/stop_signal.hpp"
 #include "silo/app/version.hpp"
 #include "silo/dem/checkpoint.hpp"
 #include "silo/dem/instruments.hpp"
@@ -183,10 +184,13 @@ void write_wall_elements(const dem::Simulation& sim, const std::filesystem::path
 namespace {
 
 // Ctrl-C, SIGTERM (a batch system's time limit) or SIGHUP (a closed terminal) during a run: the run
-// writes a checkpoint at the end of the step and stops; a second signal ends it at once.
+// writes a checkpoint at the end of the step and stops; a second signal, a second or more after the
+// first, ends it at once (one that comes sooner repeats the first: stop_signal.hpp).
 volatile std::sig_atomic_t stop_signal = 0;
+StopSignalClock first_stop_signal_ns{0};
 
 extern "C" void on_stop_signal(int signal_number) {
+  if (!stop_signal_is_new_request(first_stop_signal_ns)) return;
   if (stop_signal != 0) {
     std::signal(signal_number, SIG_DFL);  // async-signal-safe: the default action ends the process
     std::raise(signal_number);
@@ -200,9 +204,11 @@ class StopSignalGuard {
 public:
   StopSignalGuard() {
     stop_signal = 0;
+    first_stop_signal_ns = 0;
     struct sigaction action = {};
     action.sa_handler = on_stop_signal;
-    sigemptyset(&action.sa_mask);
+    sigemptyset(&action.sa_mask);  // one handler at a time: a SIGINT does not interrupt a SIGTERM's
+    for (int k = 0; k < 3; ++k) sigaddset(&action.sa_mask, signals_[k]);
     action.sa_flags = SA_RESTART;  // the writes in progress go on
     for (int k = 0; k < 3; ++k) sigaction(signals_[k], &action, &old_[k]);
   }

@@ -8,6 +8,7 @@
 #include "silo/app/output_directory.hpp"
 #include "silo/app/parameters.hpp"
 #include "silo/app/report.hpp"
+#include "silo/app/stop_signal.hpp"
 #include "silo/app/version.hpp"
 #include "silo/coupling/dem_output.hpp"
 
@@ -328,24 +329,30 @@ std::string last_progress_line(const RunResult& r) {
 }
 
 volatile std::sig_atomic_t validate_stop_signal = 0;
-volatile std::sig_atomic_t validate_stop_signals = 0;  ///< how many have come
+volatile std::sig_atomic_t validate_stop_signals = 0;  ///< how many requests have come
+StopSignalClock first_validate_stop_signal_ns{0};
 extern "C" void on_validate_stop_signal(int signal_number) {
+  // (a signal within the repeat window of the first is the same request: stop_signal.hpp)
+  if (!stop_signal_is_new_request(first_validate_stop_signal_ns)) return;
   if (validate_stop_signal == 0) validate_stop_signal = signal_number;
   validate_stop_signals = validate_stop_signals + 1;
 }
 
 /// SIGINT, SIGTERM and SIGHUP ask the runs to stop at a checkpoint instead of ending validate at
-/// once; restored on leaving. The runs are in process groups of their own, so validate passes each
-/// signal on as one SIGTERM: the first stops them at a checkpoint, a second ends them at once, as
-/// it does a `silo dem` run in a terminal.
+/// once; restored on leaving. The runs are in process groups of their own, so validate passes the
+/// first request on as one SIGTERM, which stops them at a checkpoint; a second request (a second
+/// or more after the first) ends them at once with SIGKILL, as a second signal does a `silo dem`
+/// run in a terminal (a SIGTERM could fall in the runs' own repeat window).
 class ValidateStopGuard {
 public:
   ValidateStopGuard() {
     validate_stop_signal = 0;
     validate_stop_signals = 0;
+    first_validate_stop_signal_ns = 0;
     struct sigaction action = {};
     action.sa_handler = on_validate_stop_signal;
     sigemptyset(&action.sa_mask);
+    for (const int s : signals_) sigaddset(&action.sa_mask, s);
     for (std::size_t k = 0; k < signals_.size(); ++k) sigaction(signals_[k], &action, &old_[k]);
   }
   ~ValidateStopGuard() {
@@ -407,7 +414,7 @@ int run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
       running[start_run(o, conditions[r.condition], r, how)] = todo[next - 1];
     }
     if (passed_on < validate_stop_signals) {
-      for (const auto& [pid, index] : running) ::kill(pid, SIGTERM);
+      for (const auto& [pid, index] : running) ::kill(pid, passed_on == 0 ? SIGTERM : SIGKILL);
       std::cout << "silo validate: "
                 << (passed_on == 0
                         ? "stopping on signal " + std::to_string(validate_stop_signal) + ": the " +

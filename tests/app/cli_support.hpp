@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -36,6 +37,27 @@ inline Result run(const std::string& args) {
   in.close();
   fs::remove(log);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text.str()};
+}
+
+/// Starts `silo ARGS...` in a process group of its own (so that a signal to the group spares the
+/// test), its stdout and stderr to `log`; returns its pid, for the test to signal and wait for.
+inline pid_t start_in_own_group(const std::vector<std::string>& silo_args, const fs::path& log) {
+  std::vector<std::string> args = {SILO_EXECUTABLE};
+  args.insert(args.end(), silo_args.begin(), silo_args.end());
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    ::setpgid(0, 0);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    ::dup2(fd, 1);
+    ::dup2(fd, 2);
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  if (pid > 0) ::setpgid(pid, pid);  // (also here: the group must exist before the test signals it)
+  return pid;
 }
 
 inline std::string read(const fs::path& p) {

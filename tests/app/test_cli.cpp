@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <csignal>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -263,6 +264,29 @@ TEST_F(SiloCli, ARunStoppedAndResumedTwiceWritesTheSameResultsAsOneThatWentThrou
   EXPECT_GT(sb["wall_clock_s"].get<double>(), 0.0);
   EXPECT_FALSE(fs::exists(b / "dem" / "checkpoint.bin"));  // a finished run keeps no checkpoint
   EXPECT_FALSE(fs::exists(b / "dem" / "mass.csv.partial"));
+}
+
+// A stop signal delivered twice within milliseconds (as `timeout` sends it to the process and to its
+// group) is one request: the run writes its checkpoint and dies of the signal, and is not ended at
+// once without one (app stop_signal.hpp).
+TEST_F(SiloCli, ARunSignalledTwiceAtOnceStillStopsAtItsCheckpoint) {
+  const fs::path deck = fs::path(SILO_SOURCE_DIR) / "cases" / "validation" / "quick" / "soy12_d60.prm";
+  const fs::path out = dir_ / "run", log = dir_ / "run.log";
+  const pid_t pid =
+      start_in_own_group({"dem", deck.string(), "--checkpoint-interval", "0", "--out", out.string()}, log);
+  ASSERT_GT(pid, 0);
+  for (int i = 0; i < 1200 && read(log).find(": settle\n") == std::string::npos; ++i) ::usleep(50000);
+  ::kill(pid, SIGTERM);
+  ::usleep(5000);
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  const std::string text = read(log);
+  ASSERT_TRUE(WIFSIGNALED(status)) << text;
+  EXPECT_EQ(WTERMSIG(status), SIGTERM) << text;
+  EXPECT_NE(text.find("silo dem: stopped by signal 15 at t = "), std::string::npos) << text;
+  EXPECT_TRUE(fs::exists(out / "dem" / "checkpoint.bin")) << text;
+  EXPECT_TRUE(nlohmann::json::parse(read(out / "manifest.json")).contains("interrupted"));
 }
 
 // A fresh run in a folder reused with --force drops the earlier run's checkpoint (it would graft

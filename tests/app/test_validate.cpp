@@ -226,23 +226,10 @@ TEST_F(SiloCli, ValidateStoppedBySignalResumesItsRunsFromTheirCheckpoints) {
   // once its run is stepping (its log reports the settle phase).
   const fs::path out = dir_ / "stopped", log = dir_ / "stopped.log";
   const fs::path run_log = out / "runs" / "soy12_d60" / "seed1.log";
-  std::vector<std::string> args = {
-      SILO_EXECUTABLE,         "validate", "--cases", set.string(), "--seeds", "1",
-      "--checkpoint-interval", "0",        "--out",   out.string()};
-  const pid_t pid = ::fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    ::setpgid(0, 0);
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    ::dup2(fd, 1);
-    ::dup2(fd, 2);
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  ::setpgid(pid, pid);
+  const pid_t pid = start_in_own_group({"validate", "--cases", set.string(), "--seeds", "1",
+                                        "--checkpoint-interval", "0", "--out", out.string()},
+                                       log);
+  ASSERT_GT(pid, 0);
   for (int i = 0; i < 1200 && read(run_log).find(": settle\n") == std::string::npos; ++i) ::usleep(50000);
   ::kill(-pid, SIGTERM);
   int status = 0;
@@ -279,6 +266,33 @@ TEST_F(SiloCli, ValidateStoppedBySignalResumesItsRunsFromTheirCheckpoints) {
   EXPECT_EQ(stale.exit_code, 3) << stale.output;
   EXPECT_NE(stale.output.find("it ran another deck than"), std::string::npos) << stale.output;
   EXPECT_NE(stale.output.find("(Particle-particle/Friction: "), std::string::npos) << stale.output;
+}
+
+// One request delivered twice (as `timeout` does, to the process and to its group, milliseconds
+// apart) is one request: the runs stop at their checkpoints and are not ended at once. Before the
+// repeat window (app stop_signal.hpp) validate took the second copy for "end at once".
+TEST_F(SiloCli, ValidateTakesASignalDeliveredTwiceAsOneRequest) {
+  const fs::path set = dir_ / "set";
+  fs::create_directories(set);
+  fs::copy_file(source / "cases" / "validation" / "quick" / "soy12_d60.prm", set / "soy12_d60.prm");
+  const fs::path out = dir_ / "stopped", log = dir_ / "stopped.log";
+  const fs::path run_log = out / "runs" / "soy12_d60" / "seed1.log";
+  const pid_t pid = start_in_own_group({"validate", "--cases", set.string(), "--seeds", "1",
+                                        "--checkpoint-interval", "0", "--out", out.string()},
+                                       log);
+  ASSERT_GT(pid, 0);
+  for (int i = 0; i < 1200 && read(run_log).find(": settle\n") == std::string::npos; ++i) ::usleep(50000);
+  ::kill(pid, SIGTERM);
+  ::usleep(5000);
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  const std::string stopped = read(log);
+  ASSERT_TRUE(WIFEXITED(status)) << stopped;
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << stopped;
+  EXPECT_EQ(stopped.find("a second signal"), std::string::npos) << stopped;
+  EXPECT_NE(stopped.find("soy12_d60 seed 1: stopped at its checkpoint"), std::string::npos) << stopped;
+  EXPECT_TRUE(fs::exists(out / "runs" / "soy12_d60" / "seed1" / "dem" / "checkpoint.bin"));
 }
 
 TEST_F(SiloCli, ValidateRefusesAMoistureWithoutADeck) {
