@@ -67,6 +67,13 @@ inline std::string read(const fs::path& p) {
   return s.str();
 }
 
+/// Waits, up to a minute, until `file` holds `text` (a run's log naming the phase it has reached).
+inline bool wait_for_text(const fs::path& file, const std::string& text) {
+  for (int i = 0; i < 1200; ++i, ::usleep(50000))
+    if (read(file).find(text) != std::string::npos) return true;
+  return false;
+}
+
 /// The numeric rows of one of the run's CSV files (comments and the header skipped).
 inline std::vector<std::vector<double>> read_rows(const fs::path& file) {
   std::ifstream in(file);

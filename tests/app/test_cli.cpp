@@ -275,7 +275,7 @@ TEST_F(SiloCli, ARunSignalledTwiceAtOnceStillStopsAtItsCheckpoint) {
   const pid_t pid =
       start_in_own_group({"dem", deck.string(), "--checkpoint-interval", "0", "--out", out.string()}, log);
   ASSERT_GT(pid, 0);
-  for (int i = 0; i < 1200 && read(log).find(": settle\n") == std::string::npos; ++i) ::usleep(50000);
+  wait_for_text(log, ": settle\n");
   ::kill(pid, SIGTERM);
   ::usleep(5000);
   ::kill(pid, SIGTERM);

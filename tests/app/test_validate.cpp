@@ -43,6 +43,16 @@ double number(const std::string& s) { return s.empty() ? std::nan("") : std::sto
 
 const fs::path source(SILO_SOURCE_DIR);
 
+/// `silo validate` of the one deck of `set`, one seed, no timed checkpoints, started in a process
+/// group of its own; returns once its run is stepping (its log reports the settle phase).
+pid_t start_validate_until_stepping(const fs::path& set, const fs::path& out, const fs::path& log) {
+  const pid_t pid = start_in_own_group({"validate", "--cases", set.string(), "--seeds", "1",
+                                        "--checkpoint-interval", "0", "--out", out.string()},
+                                       log);
+  if (pid > 0) wait_for_text(out / "runs" / "soy12_d60" / "seed1.log", ": settle\n");
+  return pid;
+}
+
 /// Every condition of the quick set ran with its seeds, and the printed table names each.
 void every_condition_ran(const fs::path& out, const Result& quick) {
   const auto rows = read_table(out / "validation.csv");
@@ -225,12 +235,8 @@ TEST_F(SiloCli, ValidateStoppedBySignalResumesItsRunsFromTheirCheckpoints) {
   // Signal validate's whole process group (one of its own, so that the signal spares this test)
   // once its run is stepping (its log reports the settle phase).
   const fs::path out = dir_ / "stopped", log = dir_ / "stopped.log";
-  const fs::path run_log = out / "runs" / "soy12_d60" / "seed1.log";
-  const pid_t pid = start_in_own_group({"validate", "--cases", set.string(), "--seeds", "1",
-                                        "--checkpoint-interval", "0", "--out", out.string()},
-                                       log);
+  const pid_t pid = start_validate_until_stepping(set, out, log);
   ASSERT_GT(pid, 0);
-  for (int i = 0; i < 1200 && read(run_log).find(": settle\n") == std::string::npos; ++i) ::usleep(50000);
   ::kill(-pid, SIGTERM);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
@@ -246,6 +252,7 @@ TEST_F(SiloCli, ValidateStoppedBySignalResumesItsRunsFromTheirCheckpoints) {
   const Result resumed = run(common + out.string() + " --resume");
   ASSERT_EQ(resumed.exit_code, 0) << resumed.output;
   EXPECT_NE(resumed.output.find("1 continued from their checkpoints"), std::string::npos) << resumed.output;
+  const fs::path run_log = out / "runs" / "soy12_d60" / "seed1.log";
   EXPECT_NE(read(run_log).find("silo: resumed from"), std::string::npos) << read(run_log);
   EXPECT_EQ(read(out / "validation.csv"), read(reference / "validation.csv"));
   auto runs = read_table(out / "runs.csv"), reference_runs = read_table(reference / "runs.csv");
@@ -276,12 +283,8 @@ TEST_F(SiloCli, ValidateTakesASignalDeliveredTwiceAsOneRequest) {
   fs::create_directories(set);
   fs::copy_file(source / "cases" / "validation" / "quick" / "soy12_d60.prm", set / "soy12_d60.prm");
   const fs::path out = dir_ / "stopped", log = dir_ / "stopped.log";
-  const fs::path run_log = out / "runs" / "soy12_d60" / "seed1.log";
-  const pid_t pid = start_in_own_group({"validate", "--cases", set.string(), "--seeds", "1",
-                                        "--checkpoint-interval", "0", "--out", out.string()},
-                                       log);
+  const pid_t pid = start_validate_until_stepping(set, out, log);
   ASSERT_GT(pid, 0);
-  for (int i = 0; i < 1200 && read(run_log).find(": settle\n") == std::string::npos; ++i) ::usleep(50000);
   ::kill(pid, SIGTERM);
   ::usleep(5000);
   ::kill(pid, SIGTERM);
