@@ -144,6 +144,25 @@ int main(int argc, char** argv) {
   unsigned int validate_seeds = 0;
   validate_cmd->add_option("--seeds", validate_seeds, "Seeds per condition, 1..N (default 3; 2 with --quick)")
       ->check(CLI::Range(1, 100));
+  std::vector<std::string> validate_seeds_for;
+  validate_cmd
+      ->add_option("--seeds-for", validate_seeds_for,
+                   "Another seed count for named conditions, NAME=N (comma-separated, e.g. soy60_d40=3): "
+                   "more seeds where a jam decides")
+      ->delimiter(',')
+      ->check(CLI::Validator(
+          [](std::string& entry) -> std::string {
+            const std::size_t eq = entry.find('=');
+            const std::string name = entry.substr(0, eq);
+            const bool named = eq != std::string::npos && name.size() > 3 && name.rfind("soy", 0) == 0 &&
+                               name.find("_d") != std::string::npos;
+            const std::string count = eq == std::string::npos ? "" : entry.substr(eq + 1);
+            const bool counted = !count.empty() && count.size() <= 3 &&
+                                 count.find_first_not_of("0123456789") == std::string::npos &&
+                                 std::stoul(count) >= 1 && std::stoul(count) <= 100;
+            return named && counted ? "" : "expected CONDITION=N, a condition as soy60_d40 and N in 1..100";
+          },
+          "CONDITION=N"));
   unsigned int validate_jobs = 0;
   validate_cmd->add_option("--jobs", validate_jobs, "Runs at a time (default: the cores over --threads)")
       ->check(CLI::Range(1, 256));
@@ -270,6 +289,11 @@ int main(int argc, char** argv) {
                                    ? std::filesystem::path(validate_measured)
                                    : source / "cases" / "data" / "paper_calibration_outcomes.csv";
       validate.seeds = validate_seeds ? validate_seeds : validate_quick ? 2u : 3u;
+      for (const std::string& entry : validate_seeds_for) {  // (checked above: NAME=N)
+        const std::size_t eq = entry.find('=');
+        if (!validate.seeds_for.emplace(entry.substr(0, eq), std::stoul(entry.substr(eq + 1))).second)
+          throw silo::app::InputError("--seeds-for", 0, "", "names " + entry.substr(0, eq) + " twice");
+      }
       validate.jobs = validate_jobs
                           ? validate_jobs
                           : std::max(1u, std::thread::hardware_concurrency() / validate.threads_per_run);

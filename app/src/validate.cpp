@@ -101,6 +101,22 @@ struct Condition {
   std::string name() const { return condition_name(moisture_pct, orifice_mm); }
 };
 
+/// How many seeds a condition runs: its --seeds-for count, else --seeds.
+unsigned int seeds_of(const ValidateOptions& o, const Condition& c) {
+  const auto it = o.seeds_for.find(c.name());
+  return it != o.seeds_for.end() ? it->second : o.seeds;
+}
+
+/// "1 seeds", or "1 seeds (soy60_d40: 3)" where --seeds-for gives some conditions another count.
+std::string seeds_text(const ValidateOptions& o) {
+  std::string text = std::to_string(o.seeds) + " seeds";
+  if (o.seeds_for.empty()) return text;
+  std::string each;
+  for (const auto& [name, n] : o.seeds_for)
+    each += (each.empty() ? "" : ", ") + name + ": " + std::to_string(n);
+  return text + " (" + each + ")";
+}
+
 /// One seed of one condition, as `silo dem` left it.
 struct RunResult {
   std::size_t condition = 0;
@@ -389,8 +405,8 @@ int run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
   }
   std::stable_sort(todo.begin(), todo.end(),
                    [&](std::size_t a, std::size_t b) { return runs[a].seed < runs[b].seed; });
-  std::cout << "silo validate: " << conditions.size() << " conditions x " << o.seeds
-            << " seeds = " << runs.size() << " runs";
+  std::cout << "silo validate: " << conditions.size() << " conditions x " << seeds_text(o) << " = "
+            << runs.size() << " runs";
   if (todo.size() != runs.size())
     std::cout << " (" << runs.size() - todo.size() << " kept from an earlier run)";
   if (continued > 0) std::cout << ", " << continued << " continued from their checkpoints";
@@ -656,7 +672,8 @@ void write_report_page(const ValidateOptions& o, const std::vector<Condition>& c
        "th{background:#eee}.note{color:#a00}figure{margin:1.5em 0}</style></head><body>\n"
     << "<h1>Validation against the reference study</h1>\n<p>" << html_escape(o.command_line) << "</p>\n"
     << "<p>Validation set " << html_escape(o.cases_directory.string()) << ", measured outcomes "
-    << html_escape(o.measured_file.string()) << ", " << o.seeds << " seeds per condition.</p>\n<table>\n";
+    << html_escape(o.measured_file.string()) << ", " << html_escape(seeds_text(o))
+    << " per condition.</p>\n<table>\n";
   std::istringstream lines(table);
   unsigned int row = 0;
   for (std::string line; std::getline(lines, line); ++row) {
@@ -821,6 +838,13 @@ int run_validation(const ValidateOptions& o) {
                                     }),
                      conditions.end());
   }
+  for (const auto& [name, n] : o.seeds_for)
+    if (std::none_of(conditions.begin(), conditions.end(),
+                     [&](const Condition& c) { return c.name() == name; }))
+      throw InputError(o.cases_directory.string(), 0, "",
+                       "has no deck of condition " + name +
+                           (o.moistures.empty() ? "" : " among --moisture's") + " (--seeds-for " + name +
+                           "=" + std::to_string(n) + ")");
   if (o.resume) {
     fs::create_directories(o.output_directory);
   } else {
@@ -829,7 +853,7 @@ int run_validation(const ValidateOptions& o) {
 
   std::vector<RunResult> runs;
   for (std::size_t i = 0; i < conditions.size(); ++i)
-    for (unsigned int seed = 1; seed <= o.seeds; ++seed) {
+    for (unsigned int seed = 1; seed <= seeds_of(o, conditions[i]); ++seed) {
       RunResult r;
       r.condition = i;
       r.seed = seed;
@@ -878,6 +902,11 @@ int run_validation(const ValidateOptions& o) {
   manifest.set("cases_directory", fs::absolute(o.cases_directory).string());
   manifest.set("measured_file", fs::absolute(o.measured_file).string());
   manifest.set("seeds", o.seeds);
+  if (!o.seeds_for.empty()) {
+    nlohmann::json seeds_for = nlohmann::json::object();
+    for (const auto& [name, n] : o.seeds_for) seeds_for[name] = n;
+    manifest.set("seeds_for", seeds_for);
+  }
   manifest.set("jobs", o.jobs);
   manifest.set("threads_per_run", o.threads_per_run);
   manifest.finish(o.output_directory / "manifest.json");

@@ -298,6 +298,38 @@ TEST_F(SiloCli, ValidateTakesASignalDeliveredTwiceAsOneRequest) {
   EXPECT_TRUE(fs::exists(out / "runs" / "soy12_d60" / "seed1" / "dem" / "checkpoint.bin"));
 }
 
+// --seeds-for gives the named conditions another seed count (a fit's grid point: three seeds where
+// the jam decides, one elsewhere); a name that is no condition of the set, or not NAME=N, is refused
+// before anything is written.
+TEST_F(SiloCli, ValidateRunsMoreSeedsOnlyWhereSeedsForNamesThem) {
+  const fs::path result = dir_ / "out";
+  const Result r =
+      run("validate --quick --moisture 12 --seeds 1 --seeds-for soy12_d40=2 --out " + result.string());
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("3 conditions x 1 seeds (soy12_d40: 2) = 4 runs"), std::string::npos) << r.output;
+  std::map<std::string, int> runs_of;
+  for (const auto& row : read_table(result / "runs.csv")) ++runs_of["soy12_d" + row.at("orifice_mm")];
+  EXPECT_EQ(runs_of, (std::map<std::string, int>{{"soy12_d40", 2}, {"soy12_d50", 1}, {"soy12_d60", 1}}));
+  for (const auto& row : read_table(result / "validation.csv"))
+    EXPECT_EQ(row.at("seeds_count"), row.at("orifice_mm") == "40" ? "2" : "1") << row.at("orifice_mm");
+  EXPECT_TRUE(fs::exists(result / "runs" / "soy12_d40" / "seed2" / "dem" / "summary.json"));
+  EXPECT_FALSE(fs::exists(result / "runs" / "soy12_d50" / "seed2"));
+  EXPECT_NE(read(result / "manifest.json").find("\"seeds_for\""), std::string::npos);
+
+  const fs::path refused = dir_ / "refused";
+  const Result unknown =
+      run("validate --quick --moisture 12 --seeds-for soy60_d40=3 --out " + refused.string());
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_NE(
+      unknown.output.find("has no deck of condition soy60_d40 among --moisture's (--seeds-for soy60_d40=3)"),
+      std::string::npos)
+      << unknown.output;
+  const Result malformed = run("validate --quick --seeds-for soy12_d40 --out " + refused.string());
+  EXPECT_NE(malformed.exit_code, 0) << malformed.output;
+  EXPECT_NE(malformed.output.find("expected CONDITION=N"), std::string::npos) << malformed.output;
+  EXPECT_FALSE(fs::exists(refused));
+}
+
 TEST_F(SiloCli, ValidateRefusesAMoistureWithoutADeck) {
   const fs::path result = dir_ / "out";
   const Result r = run("validate --quick --moisture 12,30 --out " + result.string());

@@ -26,6 +26,7 @@
 #pragma once
 
 #include <filesystem>
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -66,8 +67,11 @@ struct ValidateOptions {
   std::filesystem::path measured_file;    ///< the measured outcomes
   std::filesystem::path executable;       ///< this `silo` (runs `silo dem` per seed)
   unsigned int seeds = 3;                 ///< seeds 1..seeds per condition
-  unsigned int jobs = 1;                  ///< runs at a time
-  unsigned int threads_per_run = 1;       ///< each run's Run/Threads
+  /// Seeds 1..N for the named conditions ("soy60_d40"), instead of `seeds`: more seeds where a jam
+  /// decides (a friction fit's grid point), without paying for them at every orifice.
+  std::map<std::string, unsigned int> seeds_for;
+  unsigned int jobs = 1;             ///< runs at a time
+  unsigned int threads_per_run = 1;  ///< each run's Run/Threads
   bool force = false;
   /// Keep the finished runs found in DIR/runs (their summary.json), continue the checkpointed ones
   /// (dem/checkpoint.bin), redo the rest.
