@@ -2,9 +2,11 @@
 # bench/validation-campaign's parking: a sitting stopped at its budget packs each unfinished run
 # (checkpoint, partial outputs, log) into RECORD/parked/; a sitting on a "new machine" (an empty
 # OUT, the same RECORD) unpacks them and the runs continue from their checkpoints, further on in
-# simulated time; --park-only packs without a sitting; contradicting options are refused. The
+# simulated time; a parked run that finishes has its archive removed; --park-only packs without a
+# sitting; contradicting options are refused. The
 # sittings run the decks with an entry replaced (--vary, as a point of a fit does) and one seed.
-# Two sittings of 18 s on the 12 % full decks, two runs at a time (about a minute).
+# Two sittings of 18 s on the 12 % full decks, two runs at a time, and two on 50 g charges that
+# finish (about a minute and a half).
 #   test_validation_campaign.sh SOURCE_DIR BUILD_DIR
 # The campaign runs only a clean build of a commit: run it on a build of a checkout without changes.
 set -euo pipefail
@@ -48,6 +50,21 @@ grep -q '2 continued from their checkpoints' "$work/sitting2.txt" ||
   fail "sitting 2's runs did not continue from their checkpoints: $(grep 'silo validate:' "$work/sitting2.txt" | head -3)"
 t2=$(simulated "$work/out2/runs/soy12_d40/seed1.log")
 awk -v a="$t1" -v b="$t2" 'BEGIN { exit !(b > a) }' || fail "soy12_d40 did not get further: t = $t1 s, then $t2 s"
+
+# A parked run that finishes in the next sitting: its archive is removed and its files are kept in
+# RECORD. (A 50 g charge, about 160 beans: the whole sitting takes some 20 s.)
+tiny=(--commit HEAD --record "$work/record_tiny" --moisture 12 --jobs 2 --seeds 1 --vary 'Procedure/Fill mass=0.05')
+"$campaign" "${tiny[@]}" --out "$work/tiny1" --hours 0.001 > "$work/tiny1.txt" 2>&1 ||
+  fail "the short sitting of the 50 g charges exited $?: $(tail -5 "$work/tiny1.txt")"
+[[ -f $work/record_tiny/parked/soy12_d40_seed1.tar.xz ]] || fail "the 50 g sitting parked nothing: $(tail -5 "$work/tiny1.txt")"
+"$campaign" "${tiny[@]}" --out "$work/tiny2" --hours 0.05 > "$work/tiny2.txt" 2>&1 ||
+  fail "the 50 g charges' second sitting exited $?: $(tail -5 "$work/tiny2.txt")"
+grep -q 'every run (seeds 1-1) of 12 % has finished' "$work/tiny2.txt" || fail "the 50 g charges did not finish: $(tail -5 "$work/tiny2.txt")"
+grep -q 'soy12_d40/seed1 finished: removed' "$work/tiny2.txt" || fail "no archive removed: $(tail -8 "$work/tiny2.txt")"
+[[ -z $(ls "$work/record_tiny/parked" 2> /dev/null) ]] || fail "archives of finished runs left: $(ls "$work/record_tiny/parked")"
+for run in soy12_d40 soy12_d50 soy12_d60; do
+  [[ -f $work/record_tiny/runs/$run/seed1/dem/summary.json ]] || fail "$run's finished run is not in RECORD"
+done
 
 # --park-only packs without a sitting; --park-only with --no-park is refused.
 rm -rf "$work/record/parked"
