@@ -101,20 +101,25 @@ def deck_entry(parameters, path):
     return None if isinstance(node, dict) else node
 
 
+def campaign_conditions(folder):
+    """The conditions of a `silo validate` folder: the folders of runs/ (validate makes one for
+    every condition of its set before the first run starts)."""
+    runs_dir = os.path.join(folder, "runs")
+    if not os.path.isdir(runs_dir):
+        raise FileNotFoundError(f"{folder}: no runs/ folder (not a silo validate output folder)")
+    return sorted(c for c in os.listdir(runs_dir) if os.path.isdir(os.path.join(runs_dir, c)))
+
+
 def campaign_runs(folder):
     """The runs of a `silo validate` folder (a bench/validation-campaign OUT, or the record of one
     in results/validation/): folder/runs/<condition>/seed<k>/, sorted, each as a dict with
     condition, seed, run_dir, parameters (the manifest's deck) and summary (None while the run has
     not finished: a run at its checkpoint has no dem/summary.json yet). A run folder without a
-    manifest is one that never started, and is left out."""
-    runs_dir = os.path.join(folder, "runs")
-    if not os.path.isdir(runs_dir):
-        raise FileNotFoundError(f"{folder}: no runs/ folder (not a silo validate output folder)")
+    manifest is one that has not written one yet (silo dem writes it at a stop or the end), and is
+    left out: campaign_conditions and campaign_seeds say which runs a folder should hold."""
     out = []
-    for condition in sorted(os.listdir(runs_dir)):
-        cdir = os.path.join(runs_dir, condition)
-        if not os.path.isdir(cdir):
-            continue
+    for condition in campaign_conditions(folder):
+        cdir = os.path.join(folder, "runs", condition)
         for name in sorted(os.listdir(cdir)):
             run_dir = os.path.join(cdir, name)
             manifest = os.path.join(run_dir, "manifest.json")
@@ -126,6 +131,32 @@ def campaign_runs(folder):
             out.append({"condition": condition, "seed": int(name[4:]), "run_dir": run_dir,
                         "parameters": m.get("parameters", {}), "summary": summary(run_dir) if has_summary else None})
     return out
+
+
+def campaign_seeds(folder):
+    """(seeds, {condition: seeds}) a `silo validate` folder was run with (--seeds, --seeds-for): from
+    its manifest.json, or, in a campaign's record (which keeps no manifest), from the last sitting's
+    command in its campaign.log; None when neither says."""
+    manifest = os.path.join(folder, "manifest.json")
+    if os.path.isfile(manifest):
+        with open(manifest) as f:
+            m = json.load(f)
+        if "seeds" in m:
+            return int(m["seeds"]), {k: int(v) for k, v in m.get("seeds_for", {}).items()}
+    log = os.path.join(folder, "campaign.log")
+    command = None
+    if os.path.isfile(log):
+        with open(log) as f:
+            command = ([line.split() for line in f if line.startswith("# ") and " validate " in line] or [None])[-1]
+    if not command or "--seeds" not in command:
+        return None
+    seeds = int(command[command.index("--seeds") + 1])
+    seeds_for = {}
+    if "--seeds-for" in command:
+        for entry in command[command.index("--seeds-for") + 1].split(","):
+            name, n = entry.split("=")
+            seeds_for[name] = int(n)
+    return seeds, seeds_for
 
 
 def outcome(s, legacy_residue_fraction=0.01):

@@ -275,7 +275,7 @@ TEST_F(SiloCli, ARunSignalledTwiceAtOnceStillStopsAtItsCheckpoint) {
   const pid_t pid =
       start_in_own_group({"dem", deck.string(), "--checkpoint-interval", "0", "--out", out.string()}, log);
   ASSERT_GT(pid, 0);
-  wait_for_text(log, ": settle\n");
+  ASSERT_TRUE(wait_for_text(log, ": settle\n")) << read(log);
   ::kill(pid, SIGTERM);
   ::usleep(5000);
   ::kill(pid, SIGTERM);

@@ -44,12 +44,18 @@ double number(const std::string& s) { return s.empty() ? std::nan("") : std::sto
 const fs::path source(SILO_SOURCE_DIR);
 
 /// `silo validate` of the one deck of `set`, one seed, no timed checkpoints, started in a process
-/// group of its own; returns once its run is stepping (its log reports the settle phase).
+/// group of its own; returns once its run is stepping (its log reports the settle phase), or -1
+/// (a test failure) if it never does.
 pid_t start_validate_until_stepping(const fs::path& set, const fs::path& out, const fs::path& log) {
   const pid_t pid = start_in_own_group({"validate", "--cases", set.string(), "--seeds", "1",
                                         "--checkpoint-interval", "0", "--out", out.string()},
                                        log);
-  if (pid > 0) wait_for_text(out / "runs" / "soy12_d60" / "seed1.log", ": settle\n");
+  if (pid > 0 && !wait_for_text(out / "runs" / "soy12_d60" / "seed1.log", ": settle\n")) {
+    ADD_FAILURE() << "the run never reached its settle phase: " << read(log);
+    ::kill(pid, SIGTERM);  // validate passes it on to its run, which stops
+    ::waitpid(pid, nullptr, 0);
+    return -1;
+  }
   return pid;
 }
 

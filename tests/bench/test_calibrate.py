@@ -38,16 +38,34 @@ def write_measured(folder, jam_40=False):
     return path
 
 
-def write_campaign(folder, mu, jammed=(), unfinished=(), seeds=(1,), change=None, moisture="12"):
-    """One grid point as a silo validate folder: every orifice, the given seeds."""
+def write_campaign(folder, mu, jammed=(), unfinished=(), seeds=(1,), change=None, moisture="12", seeds_for=None,
+                   manifest=True, extra_seed=False):
+    """One grid point as a silo validate folder: every orifice, the given seeds (seeds_for: another
+    list for some orifices), a validate manifest saying so (or, manifest=False, a campaign record's
+    campaign.log); extra_seed: a seed folder beyond them, of another friction, as an earlier
+    validate in the folder leaves it."""
+    os.makedirs(os.path.join(folder, "runs"))
+    if manifest:
+        with open(os.path.join(folder, "manifest.json"), "w") as f:
+            json.dump({"seeds": len(seeds), "seeds_for": {f"soy12_d{d}": len(v) for d, v in (seeds_for or {}).items()}}, f)
+    else:
+        with open(os.path.join(folder, "campaign.log"), "w") as f:
+            f.write("# 2026-12-21T12:00:00Z sitting of at most 1 h\n# /cache/bin/silo validate --cases c --seeds "
+                    f"{len(seeds)} --jobs 2 --out o --resume"
+                    + ("" if not seeds_for else " --seeds-for " + ",".join(f"soy12_d{d}={len(v)}" for d, v in seeds_for.items()))
+                    + "\nsilo validate: 3 conditions\n")
     for d in W0:
-        for seed in seeds:
+        runs = list((seeds_for or {}).get(d, seeds)) + ([len(seeds) + 5] if extra_seed else [])
+        for seed in runs:
             run = os.path.join(folder, "runs", f"soy12_d{d}", f"seed{seed}")
             os.makedirs(os.path.join(run, "dem"))
             deck = copy.deepcopy(DECK)
             deck["Particle-particle"]["Friction"] = f"{mu:g}"
             deck["Geometry"]["Orifice diameter"] = f"{d / 1000:.3f}"
             deck["Bean"]["Moisture content"] = moisture
+            deck["Run"] = {"Seed": str(seed), "Threads": "1"}  # (as silo dem --seed writes it: not the physics)
+            if seed > len(seeds) + 4:
+                deck["Particle-particle"]["Friction"] = "0.7"
             if change:
                 section, entry, value = change
                 deck[section][entry] = value
@@ -55,6 +73,8 @@ def write_campaign(folder, mu, jammed=(), unfinished=(), seeds=(1,), change=None
                 json.dump({"parameters": deck, "seed": seed}, f)
             if (d, seed) in unfinished:
                 continue  # a run at its checkpoint: no summary yet
+            if seed > len(seeds) + 4:
+                continue
             jam = (d, seed) in jammed
             s = {"flow_rate_kg_s": 0.0 if jam else rate(mu, d) * (1 + 0.01 * (seed - 1)), "jammed": jam,
                  "emptied": not jam, "remaining_count": 100 if jam else 0, "remaining_mass_kg": 1.0 if jam else 0.0,
@@ -124,11 +144,15 @@ class FitOnCampaigns(unittest.TestCase):
         self.assertEqual(fit["grid"], [0.1, 0.2])
         self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011)
 
-    def test_an_unfinished_run_is_left_out_and_its_grid_point_refused(self):
+    def test_an_unfinished_run_refuses_its_grid_point_and_partial_cannot_do_without_an_orifice(self):
         measured = write_measured(self.dir)
-        rc, fit, out = calibrate("--measured", measured, self.point(0.0), self.point(0.1, unfinished={(60, 1)}))
+        points = (self.point(0.0), self.point(0.1, unfinished={(60, 1)}))
+        rc, fit, out = calibrate("--measured", measured, *points)
         self.assertNotEqual(rc, 0)
-        self.assertIn("soy12_d60 seed 1 has not finished", out)
+        self.assertIn("not finished: soy12_d60 seed 1;", out)
+        rc, fit, out = calibrate("--partial", "--measured", measured, *points)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("soy12_d60 seed 1 has not finished; left out", out)
         self.assertIn("no run at (friction, orifice mm) [(0.1, 60)]", out)
 
     def test_grid_points_of_different_decks_are_refused(self):
@@ -144,6 +168,50 @@ class FitOnCampaigns(unittest.TestCase):
         rc, fit, out = calibrate("--measured", measured, self.point(0.0, moisture="60"))
         self.assertNotEqual(rc, 0)
         self.assertIn("is a 60 % deck, not 12 %", out)
+
+    def test_more_seeds_where_the_jam_decides_and_a_record_that_keeps_only_its_log(self):
+        # --seeds 1 --seeds-for soy12_d40=3, the 60 % grid point's layout, once as a validate folder
+        # and once as a campaign's record (no manifest: the seeds come from its campaign.log).
+        measured = write_measured(self.dir, jam_40=True)
+        a = self.point(0.2, seeds_for={40: (1, 2, 3)}, jammed={(40, 1), (40, 3)})
+        b = write_campaign(os.path.join(self.dir, "record"), 0.3, seeds_for={40: (1, 2, 3)},
+                           jammed={(40, 1), (40, 2), (40, 3)}, manifest=False)
+        rc, fit, out = calibrate("--measured", measured, a, b)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("(nan, 3, 2)", out)  # 40 mm at 0.2: three seeds, two jammed (one rate, no sd)
+        self.assertIn("jammed (3, 3)", out)  # 0.3: from the record
+        self.assertEqual(fit["admissible"], [0.2, 0.3])
+
+    def test_a_seed_not_started_refuses_the_grid_point_unless_partial(self):
+        measured = write_measured(self.dir, jam_40=True)
+        a = self.point(0.2, seeds_for={40: (1, 2)})  # the manifest below says three at 40 mm
+        with open(os.path.join(a, "manifest.json"), "w") as f:
+            json.dump({"seeds": 1, "seeds_for": {"soy12_d40": 3}}, f)
+        rc, fit, out = calibrate("--measured", measured, a)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("not finished: soy12_d40 seed 3 (not started, or running)", out)
+        rc, fit, out = calibrate("--partial", "--measured", measured, a)
+        self.assertIn("soy12_d40 seed 3 (not started, or running) has not finished; left out", out)
+        self.assertIn("(0.002, 2, 0)", out)  # 40 mm on the two finished seeds
+
+    def test_a_seed_folder_beyond_the_campaigns_seeds_is_not_read(self):
+        measured = write_measured(self.dir)
+        rc, fit, out = calibrate("--measured", measured, self.point(0.1, extra_seed=True), self.point(0.2))
+        self.assertEqual(rc, 0, out)
+        self.assertIn("soy12_d40 seed 6 is not of the campaign's seeds; not read", out)
+        self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011)
+
+    def test_a_folder_of_two_frictions_is_refused(self):
+        measured = write_measured(self.dir)
+        a = self.point(0.1)
+        with open(os.path.join(a, "runs", "soy12_d60", "seed1", "manifest.json")) as f:
+            m = json.load(f)
+        m["parameters"]["Particle-particle"]["Friction"] = "0.2"
+        with open(os.path.join(a, "runs", "soy12_d60", "seed1", "manifest.json"), "w") as f:
+            json.dump(m, f)
+        rc, fit, out = calibrate("--measured", measured, a)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("holds runs of more than one friction ([0.1, 0.2])", out)
 
     def test_a_folder_without_runs_is_refused(self):
         rc, fit, out = calibrate("--measured", write_measured(self.dir), self.dir)

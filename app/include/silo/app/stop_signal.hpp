@@ -26,13 +26,13 @@ using StopSignalClock = std::atomic<std::int64_t>;
 static_assert(StopSignalClock::is_always_lock_free, "a signal handler may use only a lock-free atomic");
 
 /// In a stop signal's handler: true when this signal is a new request (the first, or one that came
-/// after the repeat window), false when it repeats the first.
+/// after the repeat window), false when it repeats the first. The two copies of one request may be
+/// handled at once on two threads (a signal goes to any thread of an OpenMP run): one
+/// compare-and-swap decides which is the first.
 inline bool stop_signal_is_new_request(StopSignalClock& first_ns) noexcept {
-  const std::int64_t now = monotonic_time_ns(), first = first_ns.load(std::memory_order_relaxed);
-  if (first == 0) {
-    first_ns.store(now, std::memory_order_relaxed);
-    return true;
-  }
+  const std::int64_t now = monotonic_time_ns();
+  std::int64_t first = 0;
+  if (first_ns.compare_exchange_strong(first, now)) return true;  // (else `first` is the first's time)
   return now - first >= stop_signal_repeat_window_ns;
 }
 
