@@ -29,6 +29,7 @@ add_library(silo_app STATIC
   src/figures.cpp
   src/report.cpp
   src/validate.cpp
+  src/validation_table.cpp
   src/shell_outputs.cpp
   src/wall_check.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_case.cpp

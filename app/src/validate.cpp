@@ -9,6 +9,7 @@
 #include "silo/app/parameters.hpp"
 #include "silo/app/report.hpp"
 #include "silo/app/stop_signal.hpp"
+#include "silo/app/validation_table.hpp"
 #include "silo/app/version.hpp"
 #include "silo/coupling/dem_output.hpp"
 
@@ -59,18 +60,6 @@ std::vector<std::string> split_csv(const std::string& line) {
 using json_fields::flag;
 using json_fields::num;
 
-double mean_of(const std::vector<double>& v) {
-  return v.empty() ? nan_value : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-}
-/// The sample standard deviation (n - 1); NaN for fewer than two values.
-double sd_of(const std::vector<double>& v) {
-  if (v.size() < 2) return nan_value;
-  const double m = mean_of(v);
-  double s = 0.0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / static_cast<double>(v.size() - 1));
-}
-
 std::string fixed(double v, int decimals) {
   if (!std::isfinite(v)) return "";
   std::ostringstream s;
@@ -88,8 +77,6 @@ std::string percent(double rel) { return std::isfinite(rel) ? fixed(100.0 * rel,
 std::string condition_name(int moisture_pct, int orifice_mm) {
   return "soy" + std::to_string(moisture_pct) + "_d" + std::to_string(orifice_mm);
 }
-
-const std::vector<std::string> sensor_names = {"A", "B", "C", "D", "E"};
 
 /// One condition of the validation set: its deck and, if the study measured it, the outcome.
 struct Condition {
@@ -118,46 +105,35 @@ std::string seeds_text(const ValidateOptions& o) {
 }
 
 /// One seed of one condition, as `silo dem` left it.
-struct RunResult {
+struct RunResult : SeedOutcome {
   std::size_t condition = 0;
   unsigned int seed = 0;
   fs::path directory;
-  bool finished = false;  ///< summary.json written
-  std::string failure;    ///< why not, when not
-  bool jammed = false;
-  bool emptied = false;
-  double charge_kg = nan_value;
-  double flow_rate_kg_s = nan_value;
-  double discharge_time_s = nan_value;
-  double mfi = nan_value;
+  std::string failure;  ///< why not finished, when not
   double mfi_v_wall_m_s = nan_value;
   double mfi_v_center_m_s = nan_value;
   double mfi_n_wall = nan_value;
   double mfi_n_center = nan_value;
   double bulk_density_kg_m3 = nan_value;
   double wall_clock_s = nan_value;
-  std::array<double, 5> sensor_mean_Pa{nan_value, nan_value, nan_value, nan_value, nan_value};
-  std::string peak_sensor;  ///< the sensor with the highest mean over the middle half of the discharge
   std::vector<double> time_s, discharged_kg;  ///< the load cell
 };
 
-/// The seeds of one condition combined.
-struct ConditionResult {
-  unsigned int runs = 0, finished = 0, jams = 0;
-  bool jammed = false;  ///< most seeds jammed
-  double charge_kg = nan_value;
-  double flow_rate = nan_value, flow_rate_sd = nan_value;
-  double discharge_time = nan_value, discharge_time_sd = nan_value;
-  bool discharge_time_scaled = false;  ///< a reduced charge: the study's charge at the simulated rate
-  bool study_charge = false;           ///< the run's charge is the study's (within 5 %)
-  double mfi = nan_value, mfi_sd = nan_value;
-  std::string flow_class, peak_sensor;
-  double flow_rate_error = nan_value,
-         discharge_time_error = nan_value;                   ///< (simulated - measured) / measured
-  std::string check_flow, check_jam, check_mfi, check_peak;  ///< "pass", "fail" or "n/a (...)"
-};
+using ConditionResult = ConditionOutcome;
 
+void read_run_files(RunResult& r);
+
+/// Reads a run's outputs; a run whose files cannot be read has not finished (r.failure says why).
 void read_run(RunResult& r) {
+  try {
+    read_run_files(r);
+  } catch (const std::exception& e) {
+    r.finished = false;
+    r.failure = e.what();
+  }
+}
+
+void read_run_files(RunResult& r) {
   const fs::path dem = r.directory / "dem";
   std::ifstream in(dem / "summary.json");
   if (!in) {
@@ -174,14 +150,15 @@ void read_run(RunResult& r) {
   r.finished = true;
   r.jammed = flag(s, "jammed");
   r.emptied = flag(s, "emptied");
+  r.stopped_with_residue = flag(s, "stopped_with_residue");
   r.charge_kg = num(s, "charge_kg");
   r.flow_rate_kg_s = num(s, "flow_rate_kg_s");
   r.discharge_time_s = num(s, "discharge_time_s");
-  r.mfi = num(s, "mfi");
   r.mfi_v_wall_m_s = num(s, "mfi_v_wall_m_s");
   r.mfi_v_center_m_s = num(s, "mfi_v_center_m_s");
   r.mfi_n_wall = num(s, "mfi_n_wall");
   r.mfi_n_center = num(s, "mfi_n_center");
+  r.mfi = marker_mfi(r.mfi_v_wall_m_s, r.mfi_v_center_m_s, r.mfi_n_wall, r.mfi_n_center);
   r.wall_clock_s = num(s, "wall_clock_s");
   if (const auto rest = s.find("rest"); rest != s.end())
     r.bulk_density_kg_m3 = num(*rest, "bulk_density_kg_m3");
@@ -197,12 +174,13 @@ void read_run(RunResult& r) {
   const double t0 = open + 0.25 * r.discharge_time_s, t1 = open + 0.75 * r.discharge_time_s;
   const coupling::NumericTable sensors = coupling::read_numeric_csv(dem / "wall_sensors.csv");
   const auto& t = sensors["time_s"];
+  const std::vector<std::string>& sensor_names = wall_sensor_names();
   for (std::size_t k = 0; k < sensor_names.size(); ++k) {
     const auto& p = sensors[sensor_names[k] + "_Pa"];
     std::vector<double> in_window;
     for (std::size_t i = 0; i < t.size(); ++i)
       if (t[i] >= t0 && t[i] <= t1) in_window.push_back(p[i]);
-    r.sensor_mean_Pa[k] = mean_of(in_window);
+    r.sensor_mean_Pa[k] = sample_mean(in_window);
   }
   double highest = -1.0;
   for (std::size_t k = 0; k < sensor_names.size(); ++k)
@@ -213,79 +191,11 @@ void read_run(RunResult& r) {
 }
 
 ConditionResult combine(const Condition& c, const std::vector<RunResult>& runs, std::size_t index) {
-  ConditionResult out;
-  std::vector<double> rate, time, mfi, charge;
-  std::map<std::string, unsigned int> peaks;
-  for (const RunResult& r : runs) {
-    if (r.condition != index) continue;
-    ++out.runs;
-    if (!r.finished) continue;
-    ++out.finished;
-    charge.push_back(r.charge_kg);
-    if (r.jammed) {
-      ++out.jams;
-      continue;
-    }
-    rate.push_back(r.flow_rate_kg_s);
-    if (std::isfinite(r.mfi)) mfi.push_back(r.mfi);
-    if (!r.peak_sensor.empty()) ++peaks[r.peak_sensor];
-  }
-  out.charge_kg = mean_of(charge);
-  out.jammed = out.finished > 0 && 2 * out.jams > out.finished;
-  // The study's charge is the deck's Fill mass; a deck with a Fill count charges fewer beans.
-  const double study_charge = c.params.procedure.fill_mass_kg;
-  out.study_charge =
-      std::isfinite(out.charge_kg) && std::abs(out.charge_kg - study_charge) <= 0.05 * study_charge;
-  out.flow_rate = mean_of(rate);
-  out.flow_rate_sd = sd_of(rate);
+  std::vector<SeedOutcome> seeds;
   for (const RunResult& r : runs)
-    if (r.condition == index && r.finished && !r.jammed)
-      time.push_back(out.study_charge ? r.discharge_time_s : study_charge / r.flow_rate_kg_s);
-  out.discharge_time_scaled = !out.study_charge;
-  out.discharge_time = mean_of(time);
-  out.discharge_time_sd = sd_of(time);
-  out.mfi = mean_of(mfi);
-  out.mfi_sd = sd_of(mfi);
-  out.flow_class = out.finished == 0 ? "" : flow_class_of(out.jammed, out.mfi);
-  unsigned int most = 0;
-  for (const auto& [sensor, n] : peaks)
-    if (n > most) most = n, out.peak_sensor = sensor;
-
-  const MeasuredOutcome* m = c.measured;
-  if (!m) return out;
-  const auto rel = [](double sim, double meas) {
-    return std::isfinite(sim) && std::isfinite(meas) && meas != 0.0 ? (sim - meas) / meas : nan_value;
-  };
-  out.flow_rate_error = rel(out.flow_rate, m->flow_rate_kg_s);
-  out.discharge_time_error = rel(out.discharge_time, m->discharge_time_s);
-  const std::string reduced = "n/a (reduced charge)";
-  if (out.finished == 0) {
-    out.check_flow = out.check_jam = out.check_mfi = out.check_peak = "n/a (no finished run)";
-    return out;
-  }
-  out.check_jam = out.jammed == m->jammed ? "pass" : "fail";
-  if (m->jammed || out.jammed)
-    out.check_flow = "n/a (jam)";
-  else
-    out.check_flow =
-        std::abs(out.flow_rate_error) <= 0.10 && std::abs(out.discharge_time_error) <= 0.10 ? "pass" : "fail";
-  if (!std::isfinite(m->mfi) || out.jammed)
-    out.check_mfi = "n/a";
-  else if (!out.study_charge)
-    out.check_mfi = reduced;
-  else {
-    // On the right side of 0.3, and within two measured standard deviations where possible.
-    const bool side = (out.mfi >= 0.3) == (m->mfi >= 0.3);
-    const bool near = std::isfinite(m->mfi_sd) && std::abs(out.mfi - m->mfi) <= 2.0 * m->mfi_sd;
-    out.check_mfi = side ? (near ? "pass" : "pass (side of 0.3 only)") : "fail";
-  }
-  if (m->peak_pressure_sensor.empty() || out.jammed)
-    out.check_peak = "n/a";
-  else if (!out.study_charge)
-    out.check_peak = reduced;
-  else
-    out.check_peak = out.peak_sensor == m->peak_pressure_sensor ? "pass" : "fail";
-  return out;
+    if (r.condition == index) seeds.push_back(r);
+  // The study's charge is the deck's Fill mass; a deck with a Fill count charges fewer beans.
+  return combine_seeds(seeds, c.params.procedure.fill_mass_kg, c.measured);
 }
 
 /// How a run is started: afresh in a new folder, afresh over what an earlier attempt left in its
@@ -427,6 +337,9 @@ int run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
       const RunStart how = o.resume && fs::exists(checkpoint_of(r)) ? RunStart::resume
                            : o.force || fs::exists(r.directory)     ? RunStart::redo
                                                                     : RunStart::fresh;
+      // A redo's folder may hold an earlier run's summary, which `silo dem --force` leaves until
+      // its own: a redo stopped before that must not pass for finished at the next --resume.
+      if (how == RunStart::redo) fs::remove(r.directory / "dem" / "summary.json");
       running[start_run(o, conditions[r.condition], r, how)] = todo[next - 1];
     }
     if (passed_on < validate_stop_signals) {
@@ -497,21 +410,99 @@ int run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
 
 std::string yes_no(bool b) { return b ? "yes" : "no"; }
 
+const std::string predictions_header =
+    "moisture_pct,orifice_mm,jammed,flow_rate_kg_s,flow_rate_sd,discharge_time_s,mfi,mfi_sd,flow_class,"
+    "peak_pressure_sensor";
+
+/// The rows of an earlier predictions.csv by condition; false when it is not one (another header, a
+/// row whose condition cannot be read).
+bool read_predictions(const fs::path& file, std::map<std::pair<int, int>, std::string>& rows) {
+  std::ifstream in(file);
+  bool header = false;
+  for (std::string line; std::getline(in, line);) {
+    line = trim(line);
+    if (line.empty()) continue;
+    if (!header) {
+      if (line != predictions_header) return false;
+      header = true;
+      continue;
+    }
+    const std::vector<std::string> fields = split_csv(line);
+    try {
+      if (fields.size() < 2) return false;
+      rows[{std::stoi(fields[0]), std::stoi(fields[1])}] = line;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return header;
+}
+
+/// predictions.csv: every condition as the model predicts it, in the study's columns. The
+/// predictions are written once: a row already in DIR/predictions.csv is never changed (but by
+/// --force), rows of conditions this run did not include (--moisture) are kept, and where this run
+/// would change a row, its rows go to predictions.new.csv instead, with a warning. A condition
+/// with a failed run gets no row.
+void write_predictions(const ValidateOptions& o, const std::vector<Condition>& conditions,
+                       const std::vector<ConditionResult>& results) {
+  const fs::path file = o.output_directory / "predictions.csv";
+  std::map<std::pair<int, int>, std::string> rows;
+  const bool earlier = !o.force && fs::exists(file);
+  const bool readable = !earlier || read_predictions(file, rows);
+  std::string fresh = predictions_header + "\n";
+  std::vector<std::string> changed, missing;
+  for (std::size_t i = 0; i < conditions.size(); ++i) {
+    const Condition& c = conditions[i];
+    const ConditionResult& x = results[i];
+    if (x.finished < x.runs) {
+      missing.push_back(c.name());
+      continue;
+    }
+    std::ostringstream row;
+    row << c.moisture_pct << "," << c.orifice_mm << "," << (x.finished ? yes_no(x.jammed) : "") << ","
+        << full(x.flow_rate) << "," << full(x.flow_rate_sd) << "," << full(x.discharge_time) << ","
+        << full(x.mfi) << "," << full(x.mfi_sd) << "," << x.flow_class << "," << x.peak_sensor;
+    fresh += row.str() + "\n";
+    const auto [at, added] = rows.insert({{c.moisture_pct, c.orifice_mm}, row.str()});
+    if (!added && at->second != row.str()) changed.push_back(c.name());
+  }
+  for (const std::string& name : missing)
+    std::cerr << "silo validate: no prediction for " << name << ": a run of it did not finish\n";
+  if (!readable || !changed.empty()) {
+    write_atomically(o.output_directory / "predictions.new.csv", [&](std::ostream& f) { f << fresh; });
+    std::string names;
+    for (const std::string& n : changed) names += (names.empty() ? "" : ", ") + n;
+    std::cerr << "silo validate: WARNING: " << file.string()
+              << (readable ? " already predicts " + names + " otherwise"
+                           : " is not a predictions table of this form")
+              << "; the predictions are written once, so it keeps its rows, and this run's are in "
+                 "predictions.new.csv (--force replaces predictions.csv)\n";
+    if (!readable) return;
+  }
+  write_atomically(file, [&](std::ostream& f) {
+    f << predictions_header << "\n";
+    for (const auto& [condition, row] : rows) f << row << "\n";
+  });
+}
+
 void write_outputs(const ValidateOptions& o, const std::vector<Condition>& conditions,
                    const std::vector<RunResult>& runs, const std::vector<ConditionResult>& results) {
   const fs::path& dir = o.output_directory;
   write_atomically(dir / "runs.csv", [&](std::ostream& f) {
-    f << "# silo validate: one row per run (seed) of every condition; jammed/emptied/finished 1 or 0\n"
+    f << "# silo validate: one row per run (seed) of every condition; jammed/emptied/finished 1 or 0;\n"
+      << "# time_limited 1: still flowing when the deck's Maximum discharge time ended the run\n"
       << "moisture_pct,orifice_mm,seed_1,finished_1,jammed_1,emptied_1,charge_kg,flow_rate_kg_s,"
          "discharge_time_s,mfi_1,bulk_density_at_rest_kg_m3,A_discharge_Pa,B_discharge_Pa,C_discharge_Pa,"
-         "D_discharge_Pa,E_discharge_Pa,peak_pressure_sensor,wall_clock_s\n";
+         "D_discharge_Pa,E_discharge_Pa,peak_pressure_sensor,wall_clock_s,stopped_with_residue_1,time_"
+         "limited_1\n";
     for (const RunResult& r : runs) {
       const Condition& c = conditions[r.condition];
       f << c.moisture_pct << "," << c.orifice_mm << "," << r.seed << "," << r.finished << "," << r.jammed
         << "," << r.emptied << "," << full(r.charge_kg) << "," << full(r.flow_rate_kg_s) << ","
         << full(r.discharge_time_s) << "," << full(r.mfi) << "," << full(r.bulk_density_kg_m3);
       for (double p : r.sensor_mean_Pa) f << "," << full(p);
-      f << "," << r.peak_sensor << "," << full(r.wall_clock_s) << "\n";
+      f << "," << r.peak_sensor << "," << full(r.wall_clock_s) << "," << r.stopped_with_residue << ","
+        << r.time_limited() << "\n";
     }
   });
   write_atomically(dir / "mfi.csv", [&](std::ostream& f) {
@@ -540,13 +531,17 @@ void write_outputs(const ValidateOptions& o, const std::vector<Condition>& condi
       << "# (simulated - measured) / measured. discharge_time_basis: run = the run's own discharge;\n"
       << "# scaled = the study's charge (the deck's Fill mass) at the simulated flow rate, for a reduced "
          "charge.\n"
+      << "# A condition is jammed when at least half its finished seeds jammed (the procedure's rule); it\n"
+      << "# then has no flow rate, time, MFI or peak sensor (runs.csv has its flowing seeds'). The peak\n"
+      << "# sensor is the highest mean pressure over the middle half of the discharge, averaged over the\n"
+      << "# flowing seeds; peak_sensor_votes counts each seed's own. Flow class: mass for an MFI above 0.3.\n"
       << "moisture_pct,orifice_mm,role,seeds_count,finished_count,jammed_count,charge_kg,flow_rate_kg_s,"
          "flow_rate_sd_kg_s,measured_flow_rate_kg_s,flow_rate_error_1,discharge_time_s,discharge_time_sd_s,"
          "discharge_time_basis,measured_discharge_time_s,discharge_time_error_1,mfi_1,mfi_sd_1,measured_mfi_"
          "1,"
          "measured_mfi_sd_1,flow_class,measured_flow_class,peak_pressure_sensor,measured_peak_pressure_"
          "sensor,"
-         "check_flow,check_jam,check_mfi,check_peak\n";
+         "check_flow,check_jam,check_mfi,check_peak,time_limited_count,mfi_seeds_count,peak_sensor_votes\n";
     for (std::size_t i = 0; i < conditions.size(); ++i) {
       const Condition& c = conditions[i];
       const ConditionResult& x = results[i];
@@ -559,20 +554,16 @@ void write_outputs(const ValidateOptions& o, const std::vector<Condition>& condi
         << full(x.discharge_time_error) << "," << full(x.mfi) << "," << full(x.mfi_sd) << ","
         << (m ? full(m->mfi) : "") << "," << (m ? full(m->mfi_sd) : "") << "," << x.flow_class << ","
         << (m ? m->flow_class : "") << "," << x.peak_sensor << "," << (m ? m->peak_pressure_sensor : "")
-        << "," << x.check_flow << "," << x.check_jam << "," << x.check_mfi << "," << x.check_peak << "\n";
+        << "," << x.check_flow << "," << x.check_jam << "," << x.check_mfi << "," << x.check_peak << ","
+        << x.time_limited << "," << x.mfi_seeds << "," << x.peak_votes << "\n";
     }
   });
-  write_atomically(dir / "predictions.csv", [&](std::ostream& f) {
-    f << "moisture_pct,orifice_mm,jammed,flow_rate_kg_s,flow_rate_sd,discharge_time_s,mfi,mfi_sd,flow_class,"
-         "peak_pressure_sensor\n";
-    for (std::size_t i = 0; i < conditions.size(); ++i) {
-      const ConditionResult& x = results[i];
-      f << conditions[i].moisture_pct << "," << conditions[i].orifice_mm << ","
-        << (x.finished ? yes_no(x.jammed) : "") << "," << full(x.flow_rate) << "," << full(x.flow_rate_sd)
-        << "," << full(x.discharge_time) << "," << full(x.mfi) << "," << full(x.mfi_sd) << "," << x.flow_class
-        << "," << x.peak_sensor << "\n";
-    }
-  });
+  write_predictions(o, conditions, results);
+}
+
+/// "(0.012)", or "(-)" where there is no sd (one seed).
+std::string sd_text(double sd, int decimals) {
+  return "(" + (std::isfinite(sd) ? fixed(sd, decimals) : "-") + ")";
 }
 
 /// The table as printed and as the report shows it (Markdown).
@@ -590,13 +581,15 @@ std::string table_text(const std::vector<Condition>& conditions,
     const MeasuredOutcome* m = c.measured;
     const std::string meas = m ? "" : "(prediction)";
     t << "| " << c.name() << " | " << x.finished << "/" << x.runs << " (" << x.jams << ") | "
-      << (x.jammed ? "jammed" : fixed(x.flow_rate, 3) + " (" + fixed(x.flow_rate_sd, 3) + ")") << " / "
+      << (x.jammed ? "jammed" : fixed(x.flow_rate, 3) + " " + sd_text(x.flow_rate_sd, 3)) << " / "
       << (m ? (m->jammed ? "jammed" : fixed(m->flow_rate_kg_s, 3)) : meas) << " | "
       << percent(x.flow_rate_error) << " | "
-      << (x.jammed ? "-" : fixed(x.discharge_time, 1) + (x.discharge_time_scaled ? " (scaled)" : "")) << " / "
-      << (m ? (m->jammed ? "-" : fixed(m->discharge_time_s, 1)) : meas) << " | "
+      << (x.jammed             ? "-"
+          : x.time_limited > 0 ? "time limit (" + std::to_string(x.time_limited) + " seeds)"
+                               : fixed(x.discharge_time, 1) + (x.discharge_time_scaled ? " (scaled)" : ""))
+      << " / " << (m ? (m->jammed ? "-" : fixed(m->discharge_time_s, 1)) : meas) << " | "
       << percent(x.discharge_time_error) << " | "
-      << (x.jammed ? "-" : fixed(x.mfi, 2) + " (" + fixed(x.mfi_sd, 2) + ")") << " / "
+      << (x.jammed || !std::isfinite(x.mfi) ? "-" : fixed(x.mfi, 2) + " " + sd_text(x.mfi_sd, 2)) << " / "
       << (m ? (std::isfinite(m->mfi) ? fixed(m->mfi, 2) : "-") : meas) << " | " << x.flow_class << " / "
       << (m ? m->flow_class : meas) << " | " << (x.peak_sensor.empty() ? "-" : x.peak_sensor) << " / "
       << (m ? (m->peak_pressure_sensor.empty() ? "-" : m->peak_pressure_sensor) : meas) << " | ";
@@ -699,12 +692,6 @@ void write_report_page(const ValidateOptions& o, const std::vector<Condition>& c
 
 }  // namespace
 
-std::string flow_class_of(bool jammed, double mfi) {
-  if (jammed) return "no-flow";
-  if (!std::isfinite(mfi)) return "";
-  return mfi >= 0.3 ? "mass" : "funnel";
-}
-
 std::vector<MeasuredOutcome> read_measured_outcomes(const fs::path& file) {
   std::ifstream in(file);
   if (!in) throw MeasuredOutcomeError(file.string() + ": cannot read the measured outcomes");
@@ -723,7 +710,9 @@ std::vector<MeasuredOutcome> read_measured_outcomes(const fs::path& file) {
       return file.string() + ":" + std::to_string(line_no) + ": column " + col + ": ";
     };
     if (column.empty()) {
-      for (std::size_t i = 0; i < fields.size(); ++i) column[fields[i]] = i;
+      for (std::size_t i = 0; i < fields.size(); ++i)
+        if (!column.insert({fields[i], i}).second)
+          throw MeasuredOutcomeError(where(fields[i]) + "given twice in the header");
       for (const std::string& r : required)
         if (!column.count(r))
           throw MeasuredOutcomeError(where(r) + "missing from the header (it needs " + r + ")");
@@ -780,12 +769,17 @@ std::vector<MeasuredOutcome> read_measured_outcomes(const fs::path& file) {
     if ((m.flow_class == "no-flow") != m.jammed)
       throw MeasuredOutcomeError(where("flow_class") + "'" + m.flow_class + "' contradicts jammed = " + jam);
     m.peak_pressure_sensor = field("peak_pressure_sensor");
-    if (!m.peak_pressure_sensor.empty() &&
-        std::find(sensor_names.begin(), sensor_names.end(), m.peak_pressure_sensor) == sensor_names.end())
+    if (!m.peak_pressure_sensor.empty() && std::find(wall_sensor_names().begin(), wall_sensor_names().end(),
+                                                     m.peak_pressure_sensor) == wall_sensor_names().end())
       throw MeasuredOutcomeError(where("peak_pressure_sensor") + "'" + m.peak_pressure_sensor +
                                  "' is not a sensor of the rig (A-E)");
     if (!m.jammed && !std::isfinite(m.flow_rate_kg_s))
       throw MeasuredOutcomeError(where("flow_rate_kg_s") + "empty for a condition that flowed");
+    if (!m.jammed && !std::isfinite(m.discharge_time_s))
+      throw MeasuredOutcomeError(where("discharge_time_s") + "empty for a condition that flowed");
+    if (!m.jammed && std::isfinite(m.mfi) && flow_class_of(false, m.mfi) != m.flow_class)
+      throw MeasuredOutcomeError(where("flow_class") + "'" + m.flow_class + "' contradicts mfi = " +
+                                 field("mfi") + " (mass flow above 0.3, funnel flow up to it)");
     if (!seen.insert({m.moisture_pct, m.orifice_mm}).second)
       throw MeasuredOutcomeError(file.string() + ":" + std::to_string(line_no) + ": " +
                                  condition_name(m.moisture_pct, m.orifice_mm) + " is given a second time");
@@ -951,6 +945,11 @@ int run_validation(const ValidateOptions& o) {
                         {"runs", x.runs},
                         {"finished", x.finished},
                         {"jammed_runs", x.jams},
+                        {"jammed", x.jammed},
+                        {"time_limited_runs", x.time_limited},
+                        {"mfi_runs", x.mfi_seeds},
+                        {"peak_pressure_sensor", x.peak_sensor},
+                        {"peak_sensor_votes", x.peak_votes},
                         {"flow_class", x.flow_class},
                         {"study_charge", x.study_charge}};
     const auto put = [&](const char* key, double v) {

@@ -1,6 +1,7 @@
 add_executable(test_app
   test_parameters.cpp
-  test_output.cpp)
+  test_output.cpp
+  test_validation_table.cpp)
 target_link_libraries(test_app PRIVATE silo_app silo_dealii GTest::gtest_main silo_warnings
   VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 vtk_module_autoinit(TARGETS test_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)

@@ -114,6 +114,13 @@ void table_adds_up(const fs::path& out) {
           rates.push_back(number(run.at("flow_rate_kg_s")));
       }
     EXPECT_EQ(std::to_string(jams), r.at("jammed_count")) << name;
+    // The procedure's jam: at least half the seeds; a jammed condition has no flow rate.
+    const bool jammed = jams > 0 && 2 * jams >= jams + rates.size();
+    EXPECT_EQ(r.at("flow_class") == "no-flow", jammed) << name;
+    if (jammed) {
+      EXPECT_EQ(r.at("flow_rate_kg_s"), "") << name;
+      continue;
+    }
     double mean = 0.0;
     for (double x : rates) mean += x / static_cast<double>(rates.size());
     if (!rates.empty()) {
@@ -147,10 +154,12 @@ void predictions_and_page(const fs::path& out) {
     EXPECT_EQ(p.at("moisture_pct"), table[i].at("moisture_pct"));
     EXPECT_EQ(p.at("flow_rate_kg_s"), table[i].at("flow_rate_kg_s"));
     ASSERT_TRUE(p.at("jammed") == "yes" || p.at("jammed") == "no") << p.at("jammed");
-    // The study's reading of the index: no flow when jammed, mass flow from an MFI of 0.3 up.
-    const std::string expected = p.at("jammed") == "yes"      ? "no-flow"
-                                 : number(p.at("mfi")) >= 0.3 ? "mass"
-                                                              : "funnel";
+    // The study's reading of the index: no flow when jammed, mass flow above an MFI of 0.3 (its
+    // 0.30 is funnel flow), no class where the marker layer measured nothing.
+    const std::string expected = p.at("jammed") == "yes"     ? "no-flow"
+                                 : p.at("mfi").empty()       ? ""
+                                 : number(p.at("mfi")) > 0.3 ? "mass"
+                                                             : "funnel";
     EXPECT_EQ(p.at("flow_class"), expected);
   }
   const std::string page = read(out / "report" / "index.html");
@@ -179,6 +188,30 @@ TEST_F(SiloCli, ValidateQuickRunsTheSetAndItsFilesAgree) {
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_NE(again.output.find("(24 kept from an earlier run)"), std::string::npos) << again.output;
   EXPECT_EQ(read(out / "validation.csv"), before);
+
+  // The predictions are written once. A --resume that would change a row keeps the file's row and
+  // writes its own rows to predictions.new.csv, with a warning naming the condition.
+  const std::string predictions = read(out / "predictions.csv");
+  const auto row = predictions.find("\n20,50,");
+  ASSERT_NE(row, std::string::npos) << predictions;
+  std::string edited = predictions;
+  edited.replace(row + 1, predictions.find('\n', row + 1) - row - 1, "20,50,no,99,,,,,mass,");
+  { std::ofstream(out / "predictions.csv") << edited; }
+  const Result changed = run("validate --quick --resume --moisture 20 --out " + out.string());
+  ASSERT_EQ(changed.exit_code, 0) << changed.output;
+  EXPECT_NE(changed.output.find("WARNING"), std::string::npos) << changed.output;
+  EXPECT_NE(changed.output.find("already predicts soy20_d50 otherwise"), std::string::npos) << changed.output;
+  EXPECT_EQ(read(out / "predictions.csv"), edited);
+  const auto fresh = read_table(out / "predictions.new.csv");
+  ASSERT_EQ(fresh.size(), 3u);
+  EXPECT_EQ(fresh[1].at("orifice_mm"), "50");
+  EXPECT_NE(fresh[1].at("flow_rate_kg_s"), "99");
+  // A run of one moisture keeps the other moistures' rows and adds none it already has.
+  { std::ofstream(out / "predictions.csv") << predictions; }
+  const Result one = run("validate --quick --resume --moisture 12 --out " + out.string());
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_EQ(one.output.find("WARNING"), std::string::npos) << one.output;
+  EXPECT_EQ(read(out / "predictions.csv"), predictions);
 
   // A used folder is refused without --force.
   const Result refused = run("validate --quick --out " + out.string());

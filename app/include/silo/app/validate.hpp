@@ -21,7 +21,10 @@
 //                                  against measured, the relative errors and the targets' checks
 //   mfi.csv                        the marker-layer measurement of every run
 //   mass_profiles.csv              every run's load cell (discharged mass against time)
-//   predictions.csv                every condition as the model predicts it (the study's columns)
+//   predictions.csv                every condition as the model predicts it (the study's columns),
+//                                  written once: a later run (--resume, another --moisture) adds
+//                                  rows but changes none; a changed row goes to predictions.new.csv
+//                                  with a warning (--force replaces the file)
 //   summary.json, manifest.json, report/index.html (the table, the parity plot, the mass profiles)
 #pragma once
 
@@ -56,10 +59,6 @@ public:
 /// MeasuredOutcomeError for a missing column, a field that is not what its column holds, or a
 /// condition given twice.
 std::vector<MeasuredOutcome> read_measured_outcomes(const std::filesystem::path& file);
-
-/// The flow class of a discharge as the study reads it: "no-flow" when jammed, else "mass" for an
-/// MFI of at least 0.3 and "funnel" below.
-std::string flow_class_of(bool jammed, double mfi);
 
 struct ValidateOptions {
   std::filesystem::path output_directory;

@@ -1,0 +1,85 @@
+// How `silo validate` judges one condition from its seeds: the procedure's rules for a jam, the
+// flow class, the wall-pressure peak and the targets' checks (cases/validation/README.md), kept
+// apart from the running of the seeds so that they can be tested on seeds made up for the purpose.
+#pragma once
+
+#include "silo/app/validate.hpp"
+
+#include <array>
+#include <limits>
+#include <string>
+#include <vector>
+
+namespace silo::app {
+
+/// The rig's wall pressure sensors, A (in the hopper) to E (the highest in the barrel).
+const std::vector<std::string>& wall_sensor_names();
+
+/// The mean of `v`; NaN when it is empty.
+double sample_mean(const std::vector<double>& v);
+/// The sample standard deviation (n - 1); NaN for fewer than two values.
+double sample_sd(const std::vector<double>& v);
+
+/// The study's reading of the mass flow index: "no-flow" when jammed, else "mass" for an MFI above
+/// 0.3 and "funnel" up to it (the study calls its 60 % / 60 mm MFI of 0.30 funnel flow); "" for no
+/// MFI (NaN).
+std::string flow_class_of(bool jammed, double mfi);
+
+/// A run's MFI, v_wall / v_center, or NaN where the marker layer measured nothing: no marker in a
+/// class, or no descent at the centre (the marker layer's own ratio is then 0, which is not funnel
+/// flow but no measurement).
+double marker_mfi(double v_wall_m_s, double v_center_m_s, double markers_wall, double markers_center);
+
+/// One seed of one condition as `silo dem` ended it (its dem/summary.json and sensor files).
+struct SeedOutcome {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  bool finished = false;              ///< summary.json written by a run that exited cleanly
+  bool jammed = false;                ///< flow stopped with more than the residue left
+  bool emptied = false;               ///< the charge left (but for the deck's Empty fraction)
+  bool stopped_with_residue = false;  ///< flow stopped with a residue of a few beans: emptied
+  double charge_kg = nan;
+  double flow_rate_kg_s = nan;
+  double discharge_time_s = nan;
+  double mfi = nan;  ///< marker_mfi: NaN where the marker layer measured nothing
+  /// Each sensor's mean normal pressure over the middle half of the discharge, Pa.
+  std::array<double, 5> sensor_mean_Pa{nan, nan, nan, nan, nan};
+  std::string peak_sensor;  ///< the sensor with the highest of those means
+
+  bool flowed() const { return finished && !jammed; }
+  /// Still flowing when the deck's Maximum discharge time ended the run: its discharge time is
+  /// the limit, not the charge's.
+  bool time_limited() const { return flowed() && !emptied && !stopped_with_residue; }
+};
+
+/// The seeds of one condition combined (means and sample sd over the seeds that flowed).
+struct ConditionOutcome {
+  static constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  unsigned int runs = 0, finished = 0, jams = 0;
+  unsigned int time_limited = 0;  ///< flowing seeds ended by the time limit
+  unsigned int mfi_seeds = 0;     ///< flowing seeds whose marker layer measured an MFI
+  /// The procedure's jam: at least half the finished seeds jammed. A jammed condition has no flow
+  /// rate, discharge time, MFI or peak sensor (its flowing minority's are in runs.csv).
+  bool jammed = false;
+  double charge_kg = nan;
+  double flow_rate = nan, flow_rate_sd = nan;
+  double discharge_time = nan, discharge_time_sd = nan;  ///< NaN when a flowing seed hit the time limit
+  bool discharge_time_scaled = false;  ///< a reduced charge: the study's charge at the simulated rate
+  bool study_charge = false;           ///< the runs' charge is the study's (within 5 %)
+  double mfi = nan, mfi_sd = nan;
+  std::string flow_class;
+  /// The sensor with the highest pressure over the middle half of the discharge, averaged over the
+  /// flowing seeds (not a vote, which two seeds can tie).
+  std::string peak_sensor;
+  std::string peak_votes;  ///< each flowing seed's own peak sensor counted, e.g. "A 2, B 1"
+  double flow_rate_error = nan, discharge_time_error = nan;  ///< (simulated - measured) / measured
+  std::string check_flow, check_jam, check_mfi, check_peak;  ///< "pass", "fail" or "n/a (...)"
+};
+
+/// Combines the seeds of one condition (finished or not) whose deck's Fill mass is
+/// `study_charge_kg`, and checks them against `measured` (null for a prediction): flow rate and
+/// discharge time within 10 %, the jam, the MFI's side of 0.3 (its flow class) and nearness (two
+/// measured sd), the peak sensor.
+ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double study_charge_kg,
+                               const MeasuredOutcome* measured);
+
+}  // namespace silo::app
