@@ -129,7 +129,7 @@ void read_run(RunResult& r) {
     read_run_files(r);
   } catch (const std::exception& e) {
     r.finished = false;
-    r.failure = e.what();
+    r.failure = std::string(e.what()) + " (remove the run's folder to run it again)";
   }
 }
 
@@ -408,81 +408,45 @@ int run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
   return 0;
 }
 
-std::string yes_no(bool b) { return b ? "yes" : "no"; }
-
-const std::string predictions_header =
-    "moisture_pct,orifice_mm,jammed,flow_rate_kg_s,flow_rate_sd,discharge_time_s,mfi,mfi_sd,flow_class,"
-    "peak_pressure_sensor";
-
-/// The rows of an earlier predictions.csv by condition; false when it is not one (another header, a
-/// row whose condition cannot be read).
-bool read_predictions(const fs::path& file, std::map<std::pair<int, int>, std::string>& rows) {
-  std::ifstream in(file);
-  bool header = false;
-  for (std::string line; std::getline(in, line);) {
-    line = trim(line);
-    if (line.empty()) continue;
-    if (!header) {
-      if (line != predictions_header) return false;
-      header = true;
-      continue;
-    }
-    const std::vector<std::string> fields = split_csv(line);
-    try {
-      if (fields.size() < 2) return false;
-      rows[{std::stoi(fields[0]), std::stoi(fields[1])}] = line;
-    } catch (const std::exception&) {
-      return false;
-    }
-  }
-  return header;
-}
-
-/// predictions.csv: every condition as the model predicts it, in the study's columns. The
-/// predictions are written once: a row already in DIR/predictions.csv is never changed (but by
-/// --force), rows of conditions this run did not include (--moisture) are kept, and where this run
-/// would change a row, its rows go to predictions.new.csv instead, with a warning. A condition
-/// with a failed run gets no row.
+/// predictions.csv: every condition as the model predicts it, in the study's columns, written
+/// once (merge_predictions): a later run adds rows and changes none, but by --force; where it
+/// would change one, its rows go to predictions.new.csv instead, with a warning. A condition with
+/// a failed run gets no row.
 void write_predictions(const ValidateOptions& o, const std::vector<Condition>& conditions,
                        const std::vector<ConditionResult>& results) {
   const fs::path file = o.output_directory / "predictions.csv";
   std::map<std::pair<int, int>, std::string> rows;
-  const bool earlier = !o.force && fs::exists(file);
-  const bool readable = !earlier || read_predictions(file, rows);
-  std::string fresh = predictions_header + "\n";
-  std::vector<std::string> changed, missing;
+  std::string fresh = std::string(predictions_header) + "\n";
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const Condition& c = conditions[i];
     const ConditionResult& x = results[i];
+    std::string& row = rows[{c.moisture_pct, c.orifice_mm}];
     if (x.finished < x.runs) {
-      missing.push_back(c.name());
+      std::cerr << "silo validate: no prediction for " << c.name() << ": a run of it did not finish\n";
       continue;
     }
-    std::ostringstream row;
-    row << c.moisture_pct << "," << c.orifice_mm << "," << (x.finished ? yes_no(x.jammed) : "") << ","
-        << full(x.flow_rate) << "," << full(x.flow_rate_sd) << "," << full(x.discharge_time) << ","
-        << full(x.mfi) << "," << full(x.mfi_sd) << "," << x.flow_class << "," << x.peak_sensor;
-    fresh += row.str() + "\n";
-    const auto [at, added] = rows.insert({{c.moisture_pct, c.orifice_mm}, row.str()});
-    if (!added && at->second != row.str()) changed.push_back(c.name());
+    row = prediction_row(c.moisture_pct, c.orifice_mm, x);
+    fresh += row + "\n";
   }
-  for (const std::string& name : missing)
-    std::cerr << "silo validate: no prediction for " << name << ": a run of it did not finish\n";
-  if (!readable || !changed.empty()) {
+  std::string earlier;
+  if (std::ifstream in(file); in) {
+    std::ostringstream text;
+    text << in.rdbuf();
+    earlier = text.str();
+  }
+  const PredictionsMerge merge = merge_predictions(earlier, rows, o.force);
+  if (!merge.earlier_readable || !merge.changed.empty()) {
     write_atomically(o.output_directory / "predictions.new.csv", [&](std::ostream& f) { f << fresh; });
     std::string names;
-    for (const std::string& n : changed) names += (names.empty() ? "" : ", ") + n;
+    for (const std::string& n : merge.changed) names += (names.empty() ? "" : ", ") + n;
     std::cerr << "silo validate: WARNING: " << file.string()
-              << (readable ? " already predicts " + names + " otherwise"
-                           : " is not a predictions table of this form")
-              << "; the predictions are written once, so it keeps its rows, and this run's are in "
-                 "predictions.new.csv (--force replaces predictions.csv)\n";
-    if (!readable) return;
+              << (merge.earlier_readable ? " already predicts " + names + " otherwise"
+                                         : " is not a predictions table of this form")
+              << (o.force ? "; --force replaced it"
+                          : "; the predictions are written once, so it keeps its rows")
+              << ", and this run's are in predictions.new.csv\n";
   }
-  write_atomically(file, [&](std::ostream& f) {
-    f << predictions_header << "\n";
-    for (const auto& [condition, row] : rows) f << row << "\n";
-  });
+  if (merge.file_changes) write_atomically(file, [&](std::ostream& f) { f << merge.file_text; });
 }
 
 void write_outputs(const ValidateOptions& o, const std::vector<Condition>& conditions,
@@ -584,9 +548,10 @@ std::string table_text(const std::vector<Condition>& conditions,
       << (x.jammed ? "jammed" : fixed(x.flow_rate, 3) + " " + sd_text(x.flow_rate_sd, 3)) << " / "
       << (m ? (m->jammed ? "jammed" : fixed(m->flow_rate_kg_s, 3)) : meas) << " | "
       << percent(x.flow_rate_error) << " | "
-      << (x.jammed             ? "-"
-          : x.time_limited > 0 ? "time limit (" + std::to_string(x.time_limited) + " seeds)"
-                               : fixed(x.discharge_time, 1) + (x.discharge_time_scaled ? " (scaled)" : ""))
+      << (x.jammed ? "-"
+          : x.study_charge && x.time_limited > 0
+              ? "time limit (" + std::to_string(x.time_limited) + " seeds)"
+              : fixed(x.discharge_time, 1) + (x.discharge_time_scaled ? " (scaled)" : ""))
       << " / " << (m ? (m->jammed ? "-" : fixed(m->discharge_time_s, 1)) : meas) << " | "
       << percent(x.discharge_time_error) << " | "
       << (x.jammed || !std::isfinite(x.mfi) ? "-" : fixed(x.mfi, 2) + " " + sd_text(x.mfi_sd, 2)) << " / "
@@ -614,11 +579,13 @@ void write_report_page(const ValidateOptions& o, const std::vector<Condition>& c
     double top = 0.0;
     for (std::size_t i = 0; i < conditions.size(); ++i) {
       const MeasuredOutcome* m = conditions[i].measured;
-      if (!m || m->jammed || !std::isfinite(results[i].flow_rate)) continue;
-      d << full(m->flow_rate_kg_s) << "," << full(results[i].flow_rate) << ","
+      // (a condition the model jammed and the study saw flow is a point at no flow)
+      const double simulated = results[i].jammed ? 0.0 : results[i].flow_rate;
+      if (!m || m->jammed || !std::isfinite(simulated)) continue;
+      d << full(m->flow_rate_kg_s) << "," << full(simulated) << ","
         << full(std::isfinite(results[i].flow_rate_sd) ? results[i].flow_rate_sd : 0.0) << ","
         << conditions[i].moisture_pct << "," << conditions[i].orifice_mm << "\n";
-      top = std::max({top, m->flow_rate_kg_s, results[i].flow_rate});
+      top = std::max({top, m->flow_rate_kg_s, simulated});
     }
     top = top > 0.0 ? 1.15 * top : 1.0;
     std::ostringstream p;

@@ -1,8 +1,10 @@
 #include "silo/app/validation_table.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numeric>
+#include <sstream>
 
 namespace silo::app {
 
@@ -64,10 +66,11 @@ ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double stu
   out.jammed = out.jams > 0 && 2 * out.jams >= out.finished;
   out.study_charge =
       std::isfinite(out.charge_kg) && std::abs(out.charge_kg - study_charge_kg) <= 0.05 * study_charge_kg;
-  out.discharge_time_scaled = !out.study_charge;
+  out.discharge_time_scaled = out.finished > 0 && !out.study_charge;
+  out.mfi_seeds = static_cast<unsigned int>(mfi.size());
   out.flow_class = out.finished == 0 ? "" : flow_class_of(out.jammed, sample_mean(mfi));
   for (const auto& [sensor, n] : votes)
-    out.peak_votes += (out.peak_votes.empty() ? "" : ", ") + sensor + " " + std::to_string(n);
+    out.peak_votes += (out.peak_votes.empty() ? "" : " ") + sensor + ":" + std::to_string(n);
   if (!out.jammed) {
     out.flow_rate = sample_mean(rate);
     out.flow_rate_sd = sample_sd(rate);
@@ -81,7 +84,6 @@ ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double stu
       out.discharge_time = study_charge_kg / out.flow_rate;
       out.discharge_time_sd = out.discharge_time * out.flow_rate_sd / out.flow_rate;
     }
-    out.mfi_seeds = static_cast<unsigned int>(mfi.size());
     out.mfi = sample_mean(mfi);
     out.mfi_sd = sample_sd(mfi);
     double highest = -1.0;
@@ -108,7 +110,7 @@ ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double stu
     out.check_jam = out.jams > 0 && !out.jammed ? "pass (" + share + ")" : "pass";
   if (m->jammed || out.jammed)
     out.check_flow = "n/a (jam)";
-  else if (out.time_limited > 0)
+  else if (out.study_charge && out.time_limited > 0)
     out.check_flow = "fail (" + std::to_string(out.time_limited) + " seeds still flowing at the time limit)";
   else
     out.check_flow =
@@ -136,6 +138,94 @@ ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double stu
     out.check_peak = "n/a (no sensor reading)";
   else
     out.check_peak = out.peak_sensor == m->peak_pressure_sensor ? "pass" : "fail";
+  return out;
+}
+
+const char* const predictions_header =
+    "moisture_pct,orifice_mm,jammed,flow_rate_kg_s,flow_rate_sd,discharge_time_s,mfi,mfi_sd,flow_class,"
+    "peak_pressure_sensor";
+
+namespace {
+
+std::string number_text(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream s;
+  s.precision(std::numeric_limits<double>::max_digits10);
+  s << v;
+  return s.str();
+}
+
+std::string condition_text(const std::pair<int, int>& c) {
+  return "soy" + std::to_string(c.first) + "_d" + std::to_string(c.second);
+}
+
+/// The rows of a predictions table by condition; false when the text is not one (another header, a
+/// row whose condition cannot be read, a condition twice).
+bool parse_predictions(const std::string& text, std::map<std::pair<int, int>, std::string>& rows) {
+  std::istringstream in(text);
+  bool header = false;
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos) continue;
+    if (!header) {
+      if (line != predictions_header) return false;
+      header = true;
+      continue;
+    }
+    std::istringstream fields(line);
+    std::string moisture, orifice;
+    if (!std::getline(fields, moisture, ',') || !std::getline(fields, orifice, ',')) return false;
+    try {
+      std::size_t used_m = 0, used_o = 0;
+      const std::pair<int, int> key{std::stoi(moisture, &used_m), std::stoi(orifice, &used_o)};
+      if (used_m != moisture.size() || used_o != orifice.size()) return false;
+      if (!rows.insert({key, line}).second) return false;
+    } catch (const std::exception&) {
+      return false;
+    }
+  }
+  return header;
+}
+
+}  // namespace
+
+std::string prediction_row(int moisture_pct, int orifice_mm, const ConditionOutcome& x) {
+  std::ostringstream row;
+  row << moisture_pct << "," << orifice_mm << "," << (x.finished ? (x.jammed ? "yes" : "no") : "") << ","
+      << number_text(x.flow_rate) << "," << number_text(x.flow_rate_sd) << ","
+      << number_text(x.discharge_time) << "," << number_text(x.mfi) << "," << number_text(x.mfi_sd) << ","
+      << x.flow_class << "," << x.peak_sensor;
+  return row.str();
+}
+
+PredictionsMerge merge_predictions(const std::string& earlier,
+                                   const std::map<std::pair<int, int>, std::string>& rows, bool replace) {
+  PredictionsMerge out;
+  std::map<std::pair<int, int>, std::string> table, before;
+  if (!earlier.empty() && !parse_predictions(earlier, before)) {
+    out.earlier_readable = false;
+    if (!replace) return out;
+    before.clear();
+  }
+  table = before;
+  for (const auto& [condition, row] : rows) {
+    const auto at = table.find(condition);
+    if (row.empty()) {  // a failed condition: no prediction
+      if (replace && at != table.end()) table.erase(at);
+      continue;
+    }
+    if (at == table.end())
+      table.emplace(condition, row);
+    else if (at->second != row) {
+      if (replace)
+        at->second = row;
+      else
+        out.changed.push_back(condition_text(condition));
+    }
+  }
+  out.file_changes = earlier.empty() || !out.earlier_readable || table != before;
+  out.file_text = std::string(predictions_header) + "\n";
+  for (const auto& [condition, row] : table) out.file_text += row + "\n";
   return out;
 }
 

@@ -135,7 +135,8 @@ void table_adds_up(const fs::path& out) {
       EXPECT_NEAR(number(r.at("flow_rate_error_1")), (mean - meas) / meas, 1e-12) << name;
       const bool within = std::abs(number(r.at("flow_rate_error_1"))) <= 0.10 &&
                           std::abs(number(r.at("discharge_time_error_1"))) <= 0.10;
-      EXPECT_EQ(r.at("check_flow"), within ? "pass" : "fail") << name;
+      // ("fail (N seeds still flowing at the time limit)" is a fail too)
+      EXPECT_EQ(r.at("check_flow").substr(0, 4), within ? "pass" : "fail") << name;
     }
   }
 }

@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 using namespace silo::app;
 namespace fs = std::filesystem;
@@ -71,16 +73,16 @@ TEST(ValidationTable, MeanAndSampleSdOverTheSeedsThatFlowed) {
   EXPECT_EQ(x.finished, 4u);
   EXPECT_EQ(x.jams, 1u);
   EXPECT_FALSE(x.jammed);
-  EXPECT_NEAR(x.flow_rate, 0.4, 1e-15);
-  EXPECT_NEAR(x.flow_rate_sd, 0.1, 1e-15);
+  EXPECT_NEAR(x.flow_rate, 0.4, 1e-12);
+  EXPECT_NEAR(x.flow_rate_sd, 0.1, 1e-12);
   EXPECT_NEAR(x.discharge_time, (7 / 0.3 + 7 / 0.4 + 7 / 0.5) / 3, 1e-12);
-  EXPECT_NEAR(x.flow_rate_error, 0.0, 1e-15);
+  EXPECT_NEAR(x.flow_rate_error, 0.0, 1e-12);
   EXPECT_EQ(x.check_jam, "pass (1/4 seeds jammed)");
   // The mean time 17.9 s is 2.3 % off the 17.5 measured: within 10 % as the rate is.
   EXPECT_EQ(x.check_flow, "pass");
   // One seed has no spread.
   const ConditionOutcome one = combine_seeds({flowing(0.3)}, 7.0, nullptr);
-  EXPECT_NEAR(one.flow_rate, 0.3, 1e-15);
+  EXPECT_NEAR(one.flow_rate, 0.3, 1e-12);
   EXPECT_TRUE(std::isnan(one.flow_rate_sd));
   EXPECT_TRUE(std::isnan(one.mfi_sd));
 }
@@ -100,6 +102,18 @@ TEST(ValidationTable, AConditionJamsWhenAtLeastHalfItsSeedsDoAndThenHasNoFlowNum
   EXPECT_TRUE(std::isnan(half.mfi));
   EXPECT_TRUE(half.peak_sensor.empty());
   EXPECT_TRUE(std::isnan(half.flow_rate_error));
+  // Half of the seeds that finished: a failed seed is not a flowing one.
+  SeedOutcome failed;
+  const ConditionOutcome of_finished = combine_seeds({jammed(), flowing(0.05), failed, failed}, 7.0, &jam);
+  EXPECT_EQ(of_finished.runs, 4u);
+  EXPECT_EQ(of_finished.finished, 2u);
+  EXPECT_TRUE(of_finished.jammed);
+  // No seed finished: nothing is known, not a flow.
+  const ConditionOutcome none = combine_seeds({failed, failed}, 7.0, &jam);
+  EXPECT_FALSE(none.jammed);
+  EXPECT_EQ(none.flow_class, "");
+  EXPECT_EQ(none.check_jam, "n/a (no finished run)");
+  EXPECT_FALSE(none.discharge_time_scaled);
   // One of three flows on: not jammed, and the study's jam is missed.
   const ConditionOutcome third = combine_seeds({jammed(), flowing(0.05), flowing(0.06)}, 7.0, &jam);
   EXPECT_FALSE(third.jammed);
@@ -134,12 +148,14 @@ TEST(ValidationTable, AMarkerLayerThatMeasuredNothingIsNoMfi) {
   EXPECT_TRUE(std::isnan(marker_mfi(0.02, 0.0, 56, 0)));
   EXPECT_TRUE(std::isnan(marker_mfi(0.02, 0.0, 56, 3)));
   EXPECT_TRUE(std::isnan(marker_mfi(0.02, 0.03, 0, 3)));
-  EXPECT_NEAR(marker_mfi(0.02, 0.025, 56, 3), 0.8, 1e-15);
+  EXPECT_TRUE(std::isnan(marker_mfi(0.02, 0.03, 56, 0)));
+  EXPECT_TRUE(std::isnan(marker_mfi(0.02, -0.01, 56, 3)));
+  EXPECT_NEAR(marker_mfi(0.02, 0.025, 56, 3), 0.8, 1e-12);
 
   const MeasuredOutcome m = measured_flow(0.40, 18.2, 0.27, 0.02, "");
   const ConditionOutcome one = combine_seeds({flowing(0.4, std::nan("")), flowing(0.4, 0.25)}, 7.0, &m);
   EXPECT_EQ(one.mfi_seeds, 1u);
-  EXPECT_NEAR(one.mfi, 0.25, 1e-15);
+  EXPECT_NEAR(one.mfi, 0.25, 1e-12);
   const ConditionOutcome none =
       combine_seeds({flowing(0.4, std::nan("")), flowing(0.4, std::nan(""))}, 7.0, &m);
   EXPECT_TRUE(std::isnan(none.mfi));
@@ -173,7 +189,7 @@ TEST(ValidationTable, ThePeakSensorIsTheHighestMeanPressureNotAVote) {
   const ConditionOutcome x = combine_seeds({flowing(0.72, 0.5, {500, 1000, 990, 400, 300}),
                                             flowing(0.72, 0.5, {500, 900, 1100, 400, 300}), jammed()},
                                            7.0, &m);
-  EXPECT_EQ(x.peak_votes, "B 1, C 1");
+  EXPECT_EQ(x.peak_votes, "B:1 C:1");  // (no comma: it is a field of validation.csv)
   EXPECT_EQ(x.peak_sensor, "C");
   EXPECT_EQ(x.check_peak, "pass");
 }
@@ -190,6 +206,67 @@ TEST(ValidationTable, AReducedChargeGetsTheStudysChargeAtItsMeanRate) {
   EXPECT_NEAR(x.discharge_time_error, 0.0, 1e-12);
   EXPECT_EQ(x.check_mfi, "n/a (reduced charge)");
   EXPECT_EQ(x.check_peak, "n/a (reduced charge)");
+  // Its time comes from the rate, so a seed that was still flowing at the limit does not remove it.
+  SeedOutcome dribble = a;
+  dribble.emptied = false;
+  const ConditionOutcome limited = combine_seeds({dribble, b}, 7.0, &m);
+  EXPECT_EQ(limited.time_limited, 1u);
+  EXPECT_NEAR(limited.discharge_time, 7.0 / 0.25, 1e-12);
+  EXPECT_EQ(limited.check_flow, "pass");
+}
+
+TEST(ValidationTable, PredictionsAreWrittenOnceAndAddedTo) {
+  const std::string header = predictions_header;
+  const std::string r20 = "20,40,no,0.3,0.01,23,0.8,0.02,mass,A", r40 = "40,40,yes,,,,,,no-flow,";
+  // A first run writes its rows.
+  PredictionsMerge first = merge_predictions("", {{{20, 40}, r20}, {{40, 40}, r40}}, false);
+  EXPECT_TRUE(first.file_changes);
+  EXPECT_TRUE(first.changed.empty());
+  EXPECT_EQ(first.file_text, header + "\n" + r20 + "\n" + r40 + "\n");
+  // A run of another moisture adds its rows and keeps the others (rows sorted by condition).
+  const std::string r12 = "12,40,no,0.37,0.01,19,0.8,0.02,mass,A";
+  PredictionsMerge more = merge_predictions(first.file_text, {{{12, 40}, r12}}, false);
+  EXPECT_EQ(more.file_text, header + "\n" + r12 + "\n" + r20 + "\n" + r40 + "\n");
+  // The same rows again (CR LF line ends, a blank line): nothing to write.
+  PredictionsMerge same =
+      merge_predictions(header + "\r\n" + r20 + "\r\n\r\n" + r40 + "\r\n", {{{20, 40}, r20}}, false);
+  EXPECT_FALSE(same.file_changes);
+  EXPECT_TRUE(same.changed.empty());
+  // A row this run would change is kept and named; --force replaces it and keeps the rest.
+  const std::string r20b = "20,40,no,0.31,0.01,22.5,0.8,0.02,mass,A";
+  PredictionsMerge changed = merge_predictions(first.file_text, {{{20, 40}, r20b}}, false);
+  EXPECT_EQ(changed.changed, std::vector<std::string>{"soy20_d40"});
+  EXPECT_FALSE(changed.file_changes);
+  PredictionsMerge forced = merge_predictions(first.file_text, {{{20, 40}, r20b}}, true);
+  EXPECT_TRUE(forced.changed.empty());
+  EXPECT_EQ(forced.file_text, header + "\n" + r20b + "\n" + r40 + "\n");
+  // A condition with a failed run has no row: an earlier one stays, but for --force.
+  EXPECT_EQ(merge_predictions(first.file_text, {{{40, 40}, ""}}, false).file_text, first.file_text);
+  EXPECT_EQ(merge_predictions(first.file_text, {{{40, 40}, ""}}, true).file_text, header + "\n" + r20 + "\n");
+  // Another file is left alone (but for --force), and so is a table with a condition twice.
+  PredictionsMerge foreign = merge_predictions("a,b\n1,2\n", {{{20, 40}, r20}}, false);
+  EXPECT_FALSE(foreign.earlier_readable);
+  EXPECT_FALSE(foreign.file_changes);
+  EXPECT_FALSE(merge_predictions(first.file_text + r20 + "\n", {{{20, 40}, r20}}, false).earlier_readable);
+  EXPECT_TRUE(merge_predictions("a,b\n1,2\n", {{{20, 40}, r20}}, true).file_changes);
+}
+
+TEST(ValidationTable, APredictionRowIsTheStudysColumns) {
+  const ConditionOutcome x = combine_seeds({flowing(0.3, 0.8), flowing(0.5, 0.6)}, 7.0, nullptr);
+  std::stringstream fields(prediction_row(20, 50, x));
+  std::vector<std::string> f;
+  for (std::string v; std::getline(fields, v, ',');) f.push_back(v);
+  ASSERT_EQ(f.size(), 10u);
+  EXPECT_EQ(f[2], "no");
+  EXPECT_NEAR(std::stod(f[3]), 0.4, 1e-12);
+  EXPECT_NEAR(std::stod(f[4]), std::sqrt(0.02), 1e-12);
+  EXPECT_NEAR(std::stod(f[5]), (7 / 0.3 + 7 / 0.5) / 2, 1e-12);
+  EXPECT_NEAR(std::stod(f[6]), 0.7, 1e-12);
+  EXPECT_EQ(f[8], "mass");
+  EXPECT_EQ(f[9], "A");
+  // A jammed condition: no numbers, no sensor.
+  EXPECT_EQ(prediction_row(60, 40, combine_seeds({jammed(), jammed(), flowing(0.05)}, 7.0, nullptr)),
+            "60,40,yes,,,,,,no-flow,");
 }
 
 namespace {

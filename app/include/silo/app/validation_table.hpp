@@ -7,6 +7,7 @@
 
 #include <array>
 #include <limits>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -57,6 +58,7 @@ struct ConditionOutcome {
   unsigned int runs = 0, finished = 0, jams = 0;
   unsigned int time_limited = 0;  ///< flowing seeds ended by the time limit
   unsigned int mfi_seeds = 0;     ///< flowing seeds whose marker layer measured an MFI
+  // (time_limited, mfi_seeds and peak_votes count the flowing seeds, of a jammed condition too)
   /// The procedure's jam: at least half the finished seeds jammed. A jammed condition has no flow
   /// rate, discharge time, MFI or peak sensor (its flowing minority's are in runs.csv).
   bool jammed = false;
@@ -70,7 +72,8 @@ struct ConditionOutcome {
   /// The sensor with the highest pressure over the middle half of the discharge, averaged over the
   /// flowing seeds (not a vote, which two seeds can tie).
   std::string peak_sensor;
-  std::string peak_votes;  ///< each flowing seed's own peak sensor counted, e.g. "A 2, B 1"
+  std::string
+      peak_votes;  ///< each flowing seed's own peak sensor counted, e.g. "A:2 B:1" (no comma: a CSV field)
   double flow_rate_error = nan, discharge_time_error = nan;  ///< (simulated - measured) / measured
   std::string check_flow, check_jam, check_mfi, check_peak;  ///< "pass", "fail" or "n/a (...)"
 };
@@ -81,5 +84,30 @@ struct ConditionOutcome {
 /// measured sd), the peak sensor.
 ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double study_charge_kg,
                                const MeasuredOutcome* measured);
+
+/// predictions.csv's header: the study's columns.
+extern const char* const predictions_header;
+
+/// One condition's row of predictions.csv (its study columns), from its combined seeds.
+std::string prediction_row(int moisture_pct, int orifice_mm, const ConditionOutcome& x);
+
+/// What a run does to predictions.csv, which is written once (merge_predictions).
+struct PredictionsMerge {
+  bool earlier_readable = true;      ///< the earlier text was a predictions table of this header
+  bool file_changes = false;         ///< predictions.csv is to be (re)written with `file_text`
+  std::string file_text;             ///< the merged table
+  std::vector<std::string> changed;  ///< conditions ("soy20_d40") whose earlier row differs from this run's
+};
+
+/// Merges this run's rows (by moisture and orifice; an empty row: the condition has a failed run,
+/// no prediction) into an earlier predictions.csv's text ("" when there is none). The earlier rows
+/// of conditions this run did not include are kept as they are, and conditions new to the table are
+/// added. An earlier row that this run would change is kept and its condition named in `changed`;
+/// with `replace` (--force) this run's rows take the places of its conditions' earlier rows
+/// instead (a failed condition's row is dropped). An earlier text that is not a predictions table
+/// is left alone, unless `replace`. Line ends (CR LF) and blank lines of the earlier text do not
+/// count; `file_changes` is false when the table would say the same.
+PredictionsMerge merge_predictions(const std::string& earlier,
+                                   const std::map<std::pair<int, int>, std::string>& rows, bool replace);
 
 }  // namespace silo::app
