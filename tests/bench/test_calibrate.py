@@ -111,6 +111,25 @@ class FitOnCampaigns(unittest.TestCase):
         for d in ("40", "50", "60"):
             self.assertAlmostEqual(fit["ratio_to_measured"][d], 1.0, delta=0.01)
 
+    def test_the_floor_of_beverloos_form_is_zero_for_rates_of_that_form(self):
+        # Measured rates exactly W = C (D - 6 mm)^2.5: the best curve of the form meets them (S = 0)
+        # at x = 6 mm; the closed form's rates (W0, not of the form) leave a floor above 0.
+        path = os.path.join(self.dir, "beverloo.csv")
+        with open(path, "w") as f:
+            f.write("moisture_pct,orifice_mm,jammed,flow_rate_kg_s\n")
+            for d in W0:
+                f.write(f"12,{d},no,{2e-4 * (d - 6) ** 2.5}\n")
+        points = [self.point(mu) for mu in (0.0, 0.1, 0.2)]
+        rc, fit, out = calibrate("--measured", path, *points)
+        self.assertEqual(rc, 0, out)
+        self.assertAlmostEqual(fit["beverloo_floor"]["empty_annulus_mm"], 6.0, delta=0.011, msg=out)
+        self.assertLess(fit["beverloo_floor"]["objective"], 1e-7)
+        rc, fit, out = calibrate("--measured", write_measured(self.dir), *points)
+        self.assertGreater(fit["beverloo_floor"]["objective"], 1e-4, out)
+        # (the made-up model is not of the form either, so it can go under the floor, which binds
+        # models of the form only)
+        self.assertLess(fit["objective"], fit["beverloo_floor"]["objective"], out)
+
     def test_a_measured_jam_rules_out_the_frictions_that_flow(self):
         # The study saw 40 mm jam; the model jams it (both seeds) from friction 0.2 on. The rates of
         # 50 and 60 mm point at 0.13, but only 0.2 and above are admissible: the fit is 0.2, on the edge.
