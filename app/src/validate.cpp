@@ -740,6 +740,10 @@ std::vector<MeasuredOutcome> read_measured_outcomes(const fs::path& file) {
                                                      m.peak_pressure_sensor) == wall_sensor_names().end())
       throw MeasuredOutcomeError(where("peak_pressure_sensor") + "'" + m.peak_pressure_sensor +
                                  "' is not a sensor of the rig (A-E)");
+    for (const char* col : {"flow_rate_kg_s", "discharge_time_s", "mfi", "mfi_sd"})
+      if (m.jammed && !field(col).empty())
+        throw MeasuredOutcomeError(where(col) + "'" + field(col) +
+                                   "' given for a condition that jammed (no flow)");
     if (!m.jammed && !std::isfinite(m.flow_rate_kg_s))
       throw MeasuredOutcomeError(where("flow_rate_kg_s") + "empty for a condition that flowed");
     if (!m.jammed && !std::isfinite(m.discharge_time_s))
@@ -806,6 +810,14 @@ int run_validation(const ValidateOptions& o) {
                        "has no deck of condition " + name +
                            (o.moistures.empty() ? "" : " among --moisture's") + " (--seeds-for " + name +
                            "=" + std::to_string(n) + ")");
+  // A measured condition without a deck in the set is not validated: said, not passed over.
+  for (const MeasuredOutcome& m : measured)
+    if ((o.moistures.empty() ||
+         std::find(o.moistures.begin(), o.moistures.end(), m.moisture_pct) != o.moistures.end()) &&
+        std::none_of(conditions.begin(), conditions.end(),
+                     [&](const Condition& c) { return c.measured == &m; }))
+      std::cout << "silo validate: the measured " << condition_name(m.moisture_pct, m.orifice_mm)
+                << " has no deck in " << o.cases_directory.string() << ": not validated" << std::endl;
   if (o.resume) {
     fs::create_directories(o.output_directory);
   } else {

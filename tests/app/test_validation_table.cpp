@@ -313,4 +313,7 @@ TEST(ValidationTable, TheStudysFileReadsAndAContradictoryOneIsRefusedWithItsLine
                                        "12,60,no,6.20,1.15,0.25,0.02,mass"))
                 .find(":10: column flow_class: 'mass' contradicts mfi = 0.25"),
             std::string::npos);
+  EXPECT_NE(refusal(measured_file_with("jamrate", "60,40,yes,,,", "60,40,yes,,0.1,"))
+                .find(":11: column flow_rate_kg_s: '0.1' given for a condition that jammed"),
+            std::string::npos);
 }
