@@ -28,9 +28,7 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <limits>
 #include <map>
-#include <numeric>
 #include <set>
 #include <sstream>
 #include <tuple>
@@ -66,17 +64,7 @@ std::string fixed(double v, int decimals) {
   s << std::fixed << std::setprecision(decimals) << v;
   return s.str();
 }
-std::string full(double v) {
-  if (!std::isfinite(v)) return "";
-  std::ostringstream s;
-  s << std::setprecision(std::numeric_limits<double>::max_digits10) << v;
-  return s.str();
-}
 std::string percent(double rel) { return std::isfinite(rel) ? fixed(100.0 * rel, 1) + " %" : "-"; }
-
-std::string condition_name(int moisture_pct, int orifice_mm) {
-  return "soy" + std::to_string(moisture_pct) + "_d" + std::to_string(orifice_mm);
-}
 
 /// One condition of the validation set: its deck and, if the study measured it, the outcome.
 struct Condition {
@@ -118,8 +106,6 @@ struct RunResult : SeedOutcome {
   double wall_clock_s = nan_value;
   std::vector<double> time_s, discharged_kg;  ///< the load cell
 };
-
-using ConditionResult = ConditionOutcome;
 
 void read_run_files(RunResult& r);
 
@@ -190,7 +176,7 @@ void read_run_files(RunResult& r) {
     }
 }
 
-ConditionResult combine(const Condition& c, const std::vector<RunResult>& runs, std::size_t index) {
+ConditionOutcome combine(const Condition& c, const std::vector<RunResult>& runs, std::size_t index) {
   std::vector<SeedOutcome> seeds;
   for (const RunResult& r : runs)
     if (r.condition == index) seeds.push_back(r);
@@ -215,7 +201,7 @@ pid_t start_run(const ValidateOptions& o, const Condition& c, const RunResult& r
                                    "--threads",
                                    std::to_string(o.threads_per_run),
                                    "--checkpoint-interval",
-                                   full(o.checkpoint_interval_s),
+                                   csv_number(o.checkpoint_interval_s),
                                    "--out",
                                    r.directory.string()};
   if (how == RunStart::redo) args.emplace_back("--force");
@@ -413,13 +399,13 @@ int run_all(const ValidateOptions& o, const std::vector<Condition>& conditions,
 /// would change one, its rows go to predictions.new.csv instead, with a warning. A condition with
 /// a failed run gets no row.
 void write_predictions(const ValidateOptions& o, const std::vector<Condition>& conditions,
-                       const std::vector<ConditionResult>& results) {
+                       const std::vector<ConditionOutcome>& results) {
   const fs::path file = o.output_directory / "predictions.csv";
   std::map<std::pair<int, int>, std::string> rows;
   std::string fresh = std::string(predictions_header) + "\n";
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const Condition& c = conditions[i];
-    const ConditionResult& x = results[i];
+    const ConditionOutcome& x = results[i];
     std::string& row = rows[{c.moisture_pct, c.orifice_mm}];
     if (x.finished < x.runs) {
       std::cerr << "silo validate: no prediction for " << c.name() << ": a run of it did not finish\n";
@@ -450,7 +436,7 @@ void write_predictions(const ValidateOptions& o, const std::vector<Condition>& c
 }
 
 void write_outputs(const ValidateOptions& o, const std::vector<Condition>& conditions,
-                   const std::vector<RunResult>& runs, const std::vector<ConditionResult>& results) {
+                   const std::vector<RunResult>& runs, const std::vector<ConditionOutcome>& results) {
   const fs::path& dir = o.output_directory;
   write_atomically(dir / "runs.csv", [&](std::ostream& f) {
     f << "# silo validate: one row per run (seed) of every condition; jammed/emptied/finished 1 or 0;\n"
@@ -462,10 +448,11 @@ void write_outputs(const ValidateOptions& o, const std::vector<Condition>& condi
     for (const RunResult& r : runs) {
       const Condition& c = conditions[r.condition];
       f << c.moisture_pct << "," << c.orifice_mm << "," << r.seed << "," << r.finished << "," << r.jammed
-        << "," << r.emptied << "," << full(r.charge_kg) << "," << full(r.flow_rate_kg_s) << ","
-        << full(r.discharge_time_s) << "," << full(r.mfi) << "," << full(r.bulk_density_kg_m3);
-      for (double p : r.sensor_mean_Pa) f << "," << full(p);
-      f << "," << r.peak_sensor << "," << full(r.wall_clock_s) << "," << r.stopped_with_residue << ","
+        << "," << r.emptied << "," << csv_number(r.charge_kg) << "," << csv_number(r.flow_rate_kg_s) << ","
+        << csv_number(r.discharge_time_s) << "," << csv_number(r.mfi) << ","
+        << csv_number(r.bulk_density_kg_m3);
+      for (double p : r.sensor_mean_Pa) f << "," << csv_number(p);
+      f << "," << r.peak_sensor << "," << csv_number(r.wall_clock_s) << "," << r.stopped_with_residue << ","
         << r.time_limited() << "\n";
     }
   });
@@ -477,9 +464,10 @@ void write_outputs(const ValidateOptions& o, const std::vector<Condition>& condi
          "charge_kg\n";
     for (const RunResult& r : runs) {
       const Condition& c = conditions[r.condition];
-      f << c.moisture_pct << "," << c.orifice_mm << "," << r.seed << "," << full(r.mfi) << ","
-        << full(r.mfi_v_wall_m_s) << "," << full(r.mfi_v_center_m_s) << "," << full(r.mfi_n_wall) << ","
-        << full(r.mfi_n_center) << "," << full(r.charge_kg) << "\n";
+      f << c.moisture_pct << "," << c.orifice_mm << "," << r.seed << "," << csv_number(r.mfi) << ","
+        << csv_number(r.mfi_v_wall_m_s) << "," << csv_number(r.mfi_v_center_m_s) << ","
+        << csv_number(r.mfi_n_wall) << "," << csv_number(r.mfi_n_center) << "," << csv_number(r.charge_kg)
+        << "\n";
     }
   });
   write_atomically(dir / "mass_profiles.csv", [&](std::ostream& f) {
@@ -488,7 +476,7 @@ void write_outputs(const ValidateOptions& o, const std::vector<Condition>& condi
     for (const RunResult& r : runs)
       for (std::size_t i = 0; i < r.time_s.size(); ++i)
         f << conditions[r.condition].moisture_pct << "," << conditions[r.condition].orifice_mm << ","
-          << r.seed << "," << full(r.time_s[i]) << "," << full(r.discharged_kg[i]) << "\n";
+          << r.seed << "," << csv_number(r.time_s[i]) << "," << csv_number(r.discharged_kg[i]) << "\n";
   });
   write_atomically(dir / "validation.csv", [&](std::ostream& f) {
     f << "# silo validate: simulated (mean and sample sd over the seeds) against measured; errors are\n"
@@ -508,18 +496,20 @@ void write_outputs(const ValidateOptions& o, const std::vector<Condition>& condi
          "check_flow,check_jam,check_mfi,check_peak,time_limited_count,mfi_seeds_count,peak_sensor_votes\n";
     for (std::size_t i = 0; i < conditions.size(); ++i) {
       const Condition& c = conditions[i];
-      const ConditionResult& x = results[i];
+      const ConditionOutcome& x = results[i];
       const MeasuredOutcome* m = c.measured;
       f << c.moisture_pct << "," << c.orifice_mm << "," << (m ? "calibration" : "prediction") << "," << x.runs
-        << "," << x.finished << "," << x.jams << "," << full(x.charge_kg) << "," << full(x.flow_rate) << ","
-        << full(x.flow_rate_sd) << "," << (m ? full(m->flow_rate_kg_s) : "") << "," << full(x.flow_rate_error)
-        << "," << full(x.discharge_time) << "," << full(x.discharge_time_sd) << ","
-        << (x.discharge_time_scaled ? "scaled" : "run") << "," << (m ? full(m->discharge_time_s) : "") << ","
-        << full(x.discharge_time_error) << "," << full(x.mfi) << "," << full(x.mfi_sd) << ","
-        << (m ? full(m->mfi) : "") << "," << (m ? full(m->mfi_sd) : "") << "," << x.flow_class << ","
-        << (m ? m->flow_class : "") << "," << x.peak_sensor << "," << (m ? m->peak_pressure_sensor : "")
-        << "," << x.check_flow << "," << x.check_jam << "," << x.check_mfi << "," << x.check_peak << ","
-        << x.time_limited << "," << x.mfi_seeds << "," << x.peak_votes << "\n";
+        << "," << x.finished << "," << x.jams << "," << csv_number(x.charge_kg) << ","
+        << csv_number(x.flow_rate) << "," << csv_number(x.flow_rate_sd) << ","
+        << (m ? csv_number(m->flow_rate_kg_s) : "") << "," << csv_number(x.flow_rate_error) << ","
+        << csv_number(x.discharge_time) << "," << csv_number(x.discharge_time_sd) << ","
+        << (x.discharge_time_scaled ? "scaled" : "run") << "," << (m ? csv_number(m->discharge_time_s) : "")
+        << "," << csv_number(x.discharge_time_error) << "," << csv_number(x.mfi) << ","
+        << csv_number(x.mfi_sd) << "," << (m ? csv_number(m->mfi) : "") << ","
+        << (m ? csv_number(m->mfi_sd) : "") << "," << x.flow_class << "," << (m ? m->flow_class : "") << ","
+        << x.peak_sensor << "," << (m ? m->peak_pressure_sensor : "") << "," << x.check_flow << ","
+        << x.check_jam << "," << x.check_mfi << "," << x.check_peak << "," << x.time_limited << ","
+        << x.mfi_seeds << "," << x.peak_votes << "\n";
     }
   });
   write_predictions(o, conditions, results);
@@ -532,7 +522,7 @@ std::string sd_text(double sd, int decimals) {
 
 /// The table as printed and as the report shows it (Markdown).
 std::string table_text(const std::vector<Condition>& conditions,
-                       const std::vector<ConditionResult>& results) {
+                       const std::vector<ConditionOutcome>& results) {
   std::ostringstream t;
   t << "| condition | seeds (jammed) | flow rate kg/s sim (sd) / measured | error | discharge time s sim / "
        "measured | error | MFI sim (sd) / measured | flow class sim / measured | peak sensor sim / measured "
@@ -541,7 +531,7 @@ std::string table_text(const std::vector<Condition>& conditions,
     << "|---|---|---|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const Condition& c = conditions[i];
-    const ConditionResult& x = results[i];
+    const ConditionOutcome& x = results[i];
     const MeasuredOutcome* m = c.measured;
     const std::string meas = m ? "" : "(prediction)";
     t << "| " << c.name() << " | " << x.finished << "/" << x.runs << " (" << x.jams << ") | "
@@ -568,7 +558,7 @@ std::string table_text(const std::vector<Condition>& conditions,
 }
 
 void write_report_page(const ValidateOptions& o, const std::vector<Condition>& conditions,
-                       const std::vector<RunResult>& runs, const std::vector<ConditionResult>& results,
+                       const std::vector<RunResult>& runs, const std::vector<ConditionOutcome>& results,
                        const std::string& table) {
   const fs::path report = o.output_directory / "report";
   FigureDrawer drawer(report / "plots");
@@ -582,8 +572,8 @@ void write_report_page(const ValidateOptions& o, const std::vector<Condition>& c
       // (a condition the model jammed and the study saw flow is a point at no flow)
       const double simulated = results[i].jammed ? 0.0 : results[i].flow_rate;
       if (!m || m->jammed || !std::isfinite(simulated)) continue;
-      d << full(m->flow_rate_kg_s) << "," << full(simulated) << ","
-        << full(std::isfinite(results[i].flow_rate_sd) ? results[i].flow_rate_sd : 0.0) << ","
+      d << csv_number(m->flow_rate_kg_s) << "," << csv_number(simulated) << ","
+        << csv_number(std::isfinite(results[i].flow_rate_sd) ? results[i].flow_rate_sd : 0.0) << ","
         << conditions[i].moisture_pct << "," << conditions[i].orifice_mm << "\n";
       top = std::max({top, m->flow_rate_kg_s, simulated});
     }
@@ -611,7 +601,7 @@ void write_report_page(const ValidateOptions& o, const std::vector<Condition>& c
       for (const RunResult& r : runs) {
         if (r.condition != c || r.time_s.empty()) continue;
         for (std::size_t i = 0; i < r.time_s.size(); i += 5)
-          d << full(r.time_s[i]) << "," << full(r.discharged_kg[i]) << "\n";
+          d << csv_number(r.time_s[i]) << "," << csv_number(r.discharged_kg[i]) << "\n";
         d << "\n\n";
         p << (block ? ", " : "") << "data index " << block << " using 1:2 with lines lw 1.5 lc " << c + 1
           << (titled ? " notitle" : " title '" + conditions[c].name() + "'");
@@ -906,7 +896,7 @@ int run_validation(const ValidateOptions& o) {
     return 128 + stopped_by;
   }
 
-  std::vector<ConditionResult> results;
+  std::vector<ConditionOutcome> results;
   for (std::size_t i = 0; i < conditions.size(); ++i) results.push_back(combine(conditions[i], runs, i));
   write_outputs(o, conditions, runs, results);
   const std::string table = table_text(conditions, results);
@@ -916,7 +906,7 @@ int run_validation(const ValidateOptions& o) {
   nlohmann::json s;
   s["conditions"] = nlohmann::json::array();
   for (std::size_t i = 0; i < conditions.size(); ++i) {
-    const ConditionResult& x = results[i];
+    const ConditionOutcome& x = results[i];
     nlohmann::json c = {{"moisture_pct", conditions[i].moisture_pct},
                         {"orifice_mm", conditions[i].orifice_mm},
                         {"deck", conditions[i].deck.string()},

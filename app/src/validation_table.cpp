@@ -145,9 +145,7 @@ const char* const predictions_header =
     "moisture_pct,orifice_mm,jammed,flow_rate_kg_s,flow_rate_sd,discharge_time_s,mfi,mfi_sd,flow_class,"
     "peak_pressure_sensor";
 
-namespace {
-
-std::string number_text(double v) {
+std::string csv_number(double v) {
   if (!std::isfinite(v)) return "";
   std::ostringstream s;
   s.precision(std::numeric_limits<double>::max_digits10);
@@ -155,9 +153,11 @@ std::string number_text(double v) {
   return s.str();
 }
 
-std::string condition_text(const std::pair<int, int>& c) {
-  return "soy" + std::to_string(c.first) + "_d" + std::to_string(c.second);
+std::string condition_name(int moisture_pct, int orifice_mm) {
+  return "soy" + std::to_string(moisture_pct) + "_d" + std::to_string(orifice_mm);
 }
+
+namespace {
 
 /// The rows of a predictions table by condition; false when the text is not one (another header, a
 /// row whose condition cannot be read, a condition twice).
@@ -192,9 +192,9 @@ bool parse_predictions(const std::string& text, std::map<std::pair<int, int>, st
 std::string prediction_row(int moisture_pct, int orifice_mm, const ConditionOutcome& x) {
   std::ostringstream row;
   row << moisture_pct << "," << orifice_mm << "," << (x.finished ? (x.jammed ? "yes" : "no") : "") << ","
-      << number_text(x.flow_rate) << "," << number_text(x.flow_rate_sd) << ","
-      << number_text(x.discharge_time) << "," << number_text(x.mfi) << "," << number_text(x.mfi_sd) << ","
-      << x.flow_class << "," << x.peak_sensor;
+      << csv_number(x.flow_rate) << "," << csv_number(x.flow_rate_sd) << "," << csv_number(x.discharge_time)
+      << "," << csv_number(x.mfi) << "," << csv_number(x.mfi_sd) << "," << x.flow_class << ","
+      << x.peak_sensor;
   return row.str();
 }
 
@@ -220,7 +220,7 @@ PredictionsMerge merge_predictions(const std::string& earlier,
       if (replace)
         at->second = row;
       else
-        out.changed.push_back(condition_text(condition));
+        out.changed.push_back(condition_name(condition.first, condition.second));
     }
   }
   out.file_changes = earlier.empty() || !out.earlier_readable || table != before;

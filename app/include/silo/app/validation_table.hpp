@@ -16,6 +16,12 @@ namespace silo::app {
 /// The rig's wall pressure sensors, A (in the hopper) to E (the highest in the barrel).
 const std::vector<std::string>& wall_sensor_names();
 
+/// A number as the validation's CSV files write it: every digit a double needs; empty for NaN.
+std::string csv_number(double v);
+
+/// A condition's name: "soy12_d40" for 12 % moisture through 40 mm.
+std::string condition_name(int moisture_pct, int orifice_mm);
+
 /// The mean of `v`; NaN when it is empty.
 double sample_mean(const std::vector<double>& v);
 /// The sample standard deviation (n - 1); NaN for fewer than two values.
