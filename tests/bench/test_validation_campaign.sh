@@ -56,11 +56,14 @@ awk -v a="$t1" -v b="$t2" 'BEGIN { exit !(b > a) }' || fail "soy12_d40 did not g
 tiny=(--commit HEAD --record "$work/record_tiny" --moisture 12 --jobs 2 --seeds 1 --vary 'Procedure/Fill mass=0.05')
 "$campaign" "${tiny[@]}" --out "$work/tiny1" --hours 0.001 > "$work/tiny1.txt" 2>&1 ||
   fail "the short sitting of the 50 g charges exited $?: $(tail -5 "$work/tiny1.txt")"
-[[ -f $work/record_tiny/parked/soy12_d40_seed1.tar.xz ]] || fail "the 50 g sitting parked nothing: $(tail -5 "$work/tiny1.txt")"
+# (which run is still going when the budget ends depends on the machine's speed: take the one parked)
+parked_tiny=$(ls "$work/record_tiny/parked" 2> /dev/null | head -1)
+[[ $parked_tiny == soy12_d*_seed1.tar.xz ]] || fail "the 50 g sitting parked nothing: $(tail -5 "$work/tiny1.txt")"
+parked_tiny=${parked_tiny%_seed1.tar.xz}
 "$campaign" "${tiny[@]}" --out "$work/tiny2" --hours 0.05 > "$work/tiny2.txt" 2>&1 ||
   fail "the 50 g charges' second sitting exited $?: $(tail -5 "$work/tiny2.txt")"
 grep -q 'every run (seeds 1-1) of 12 % has finished' "$work/tiny2.txt" || fail "the 50 g charges did not finish: $(tail -5 "$work/tiny2.txt")"
-grep -q 'soy12_d40/seed1 finished: removed' "$work/tiny2.txt" || fail "no archive removed: $(tail -8 "$work/tiny2.txt")"
+grep -q "$parked_tiny/seed1 finished: removed" "$work/tiny2.txt" || fail "no archive removed: $(tail -8 "$work/tiny2.txt")"
 [[ -z $(ls "$work/record_tiny/parked" 2> /dev/null) ]] || fail "archives of finished runs left: $(ls "$work/record_tiny/parked")"
 for run in soy12_d40 soy12_d50 soy12_d60; do
   [[ -f $work/record_tiny/runs/$run/seed1/dem/summary.json ]] || fail "$run's finished run is not in RECORD"
