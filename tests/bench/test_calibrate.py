@@ -84,6 +84,47 @@ def write_campaign(folder, mu, jammed=(), unfinished=(), seeds=(1,), change=None
     return folder
 
 
+def write_load_cells(folder, end_s, limit_s=None, stops=None):
+    """Give every flowing run of a grid point a load cell (dem/mass.csv, 0.01 s samples): its
+    summary's rate W for the first 10 s after the gate opened, W / 2 after that, to end_s (or
+    stops[d] for orifice d). The summary's rate becomes that of the whole profile, and a run ending
+    at its deck's time limit (limit_s, or the stop) says so (time-limit, not emptied)."""
+    for condition in os.listdir(os.path.join(folder, "runs")):
+        d = int(condition.split("_d")[1])
+        for seed_dir in os.listdir(os.path.join(folder, "runs", condition)):
+            run = os.path.join(folder, "runs", condition, seed_dir)
+            summary_path = os.path.join(run, "dem", "summary.json")
+            if not os.path.isfile(summary_path):
+                continue
+            with open(summary_path) as f:
+                s = json.load(f)
+            if s["jammed"]:
+                continue
+            w, end = s["flow_rate_kg_s"], (stops or {}).get(d, end_s)
+            times = [k * 0.01 for k in range(int(round(end / 0.01)) + 1)]
+            masses = [w * t if t <= 10 else w * 10 + 0.5 * w * (t - 10) for t in times]
+            with open(os.path.join(run, "dem", "mass.csv"), "w") as f:
+                f.write("# Load cell\n# against time since the gate opened\ntime_s,discharged_kg\n")
+                f.writelines(f"{t:.2f},{m:.9f}\n" for t, m in zip(times, masses))
+            lo, hi = 0.2 * masses[-1], 0.8 * masses[-1]
+            pts = [(t, m) for t, m in zip(times, masses) if lo <= m <= hi]
+            n, st, sm = len(pts), sum(t for t, _ in pts), sum(m for _, m in pts)
+            stt, stm = sum(t * t for t, _ in pts), sum(t * m for t, m in pts)
+            s["flow_rate_kg_s"] = (n * stm - st * sm) / (n * stt - st * st)
+            if limit_s is not None or stops:
+                s["emptied"], s["remaining_count"] = False, 100
+            with open(summary_path, "w") as f:
+                json.dump(s, f)
+            if limit_s is not None or stops:
+                manifest = os.path.join(run, "manifest.json")
+                with open(manifest) as f:
+                    m = json.load(f)
+                m["parameters"]["Procedure"]["Maximum discharge time"] = f"{end:g}"
+                with open(manifest, "w") as f:
+                    json.dump(m, f)
+    return folder
+
+
 def calibrate(*args):
     p = subprocess.run([sys.executable, CALIBRATE, "--moisture", "12", *args], capture_output=True, text=True)
     fit = [json.loads(line[5:]) for line in p.stdout.splitlines() if line.startswith("fit: ")]
@@ -231,6 +272,45 @@ class FitOnCampaigns(unittest.TestCase):
         rc, fit, out = calibrate("--measured", measured, a)
         self.assertNotEqual(rc, 0)
         self.assertIn("holds runs of more than one friction ([0.1, 0.2])", out)
+
+    def test_until_fits_the_rates_of_the_first_seconds_and_matches_the_whole_discharge_beyond_its_end(self):
+        # Rates of the closed form for 10 s, half of them after: the whole discharge's slope does not
+        # find MU_STAR; --until 10 reads the first 10 s and does; --until past the end gives the
+        # summaries' own rates (the same slope as silo's).
+        measured = write_measured(self.dir)
+        points = [write_load_cells(self.point(mu), end_s=30) for mu in (0.0, 0.1, 0.2)]
+        rc, whole, out = calibrate("--measured", measured, *points)
+        self.assertEqual(rc, 0, out)
+        self.assertGreater(abs(whole["friction"] - MU_STAR), 0.02, out)
+        rc, fit, out = calibrate("--until", "10", "--measured", measured, *points)
+        self.assertEqual(rc, 0, out)
+        self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011, msg=out)
+        rc, beyond, out = calibrate("--until", "100", "--measured", measured, *points)
+        self.assertAlmostEqual(beyond["friction"], whole["friction"], delta=1e-9, msg=out)
+
+    def test_until_lets_the_time_limits_differ_and_refuses_a_fitted_run_stopped_before_it(self):
+        measured = write_measured(self.dir, jam_40=True)
+        # 40 mm stopped at 8 s (the study saw it jam: its jam share alone counts), the others at 12 s
+        points = [write_load_cells(self.point(mu, seeds_for={40: (1, 2, 3)}, jammed={(40, 1), (40, 2)}), end_s=12,
+                                   stops={40: 8}) for mu in (0.0, 0.1, 0.2)]
+        rc, fit, out = calibrate("--measured", measured, *points)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("in more than the friction and the orifice: Procedure/Maximum discharge time", out)
+        rc, fit, out = calibrate("--until", "10", "--measured", measured, *points)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("soy12_d40/seed3 stopped before 10 s; it flowed", out)
+        self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011, msg=out)
+        short = write_load_cells(self.point(0.3, seeds_for={40: (1, 2, 3)}, jammed={(40, 1), (40, 2)}), end_s=12,
+                                 stops={40: 8, 50: 9})
+        rc, fit, out = calibrate("--until", "10", "--measured", measured, *points, short)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("soy12_d50/seed1 was stopped by its time limit before --until 10 s, and its rate is fitted", out)
+        scan = os.path.join(self.dir, "scan.csv")
+        with open(scan, "w") as f:
+            f.write("run,Particle-particle/Friction,Geometry/Orifice diameter,seed,flow_rate_kg_s,jammed,outcome\n")
+        rc, fit, out = calibrate("--until", "10", "--measured", measured, scan)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("a friction-scan table does not have", out)
 
     def test_a_folder_without_runs_is_refused(self):
         rc, fit, out = calibrate("--measured", write_measured(self.dir), self.dir)

@@ -73,6 +73,20 @@ class RateAlongTheDischarge(unittest.TestCase):
             self.assertAlmostEqual(w, (b - a) / (t_of(b) - t_of(a)), delta=1e-3 * w)
         self.assertGreater(rates[0] / rates[3], 1.5)  # the first share runs far faster than the fourth
 
+    def test_the_steady_rate_of_the_first_seconds_is_the_early_slope(self):
+        # 0.7 kg/s after a 1 s start at rest, for 10 s, then 0.35 kg/s: by 8 s the load cell has 4.9 kg
+        # and 20-80 % of it (0.98-3.92 kg) lies on the 0.7 kg/s line; the whole discharge mixes both.
+        times = [0.01 * k for k in range(2001)]
+        masses = [0.0 if t < 1 else 0.7 * (t - 1) if t <= 11 else 7.0 + 0.35 * (t - 11) for t in times]
+        w, last = silo_results.steady_rate(times, masses, 8.0)
+        self.assertAlmostEqual(w, 0.7, places=9)
+        self.assertAlmostEqual(last, 8.0, places=9)
+        whole, last = silo_results.steady_rate(times, masses)
+        self.assertAlmostEqual(last, 20.0, places=9)
+        self.assertLess(whole, 0.69)
+        self.assertGreater(whole, 0.36)
+        self.assertEqual(silo_results.steady_rate(times, masses, 0.5), (0.0, 0.5))  # nothing out yet
+
     def test_no_discharge_has_no_shares(self):
         self.assertEqual(silo_results.rate_by_discharged_share([0.0, 1.0], [0.0, 0.0]), [])
 

@@ -27,7 +27,8 @@ simulated() { grep -o 't = [0-9.]* s simulated' "$1" | tail -1 | grep -o '[0-9.]
 
 # Sitting 1: stopped at its budget, its two runs parked.
 "$campaign" --commit HEAD --out "$work/out1" --record "$work/record" --moisture 12 --jobs 2 --hours 0.005 \
-  --seeds 1 --vary 'Particle-particle/Friction=0.3' \
+  --seeds 1 --vary 'Particle-particle/Friction=0.3' --vary 'Procedure/Maximum discharge time=20' \
+  --vary-for 'soy12_d50:Procedure/Maximum discharge time=30' \
   > "$work/sitting1.txt" 2>&1 || fail "sitting 1 exited $?: $(tail -5 "$work/sitting1.txt")"
 for run in soy12_d40_seed1 soy12_d50_seed1; do
   [[ -f $work/record/parked/$run.tar.xz ]] || fail "sitting 1 did not park $run: $(tail -8 "$work/sitting1.txt")"
@@ -38,12 +39,22 @@ if grep -q 'a second signal' "$work/sitting1.txt"; then fail "silo validate got 
 grep -q 'parked in' "$work/sitting1.txt" || fail "sitting 1 does not say where it parked: $(tail -2 "$work/sitting1.txt")"
 grep -A12 '^subsection Particle-particle' "$work/out1/cases/soy12_d40.prm" | grep -q '^  set Friction = 0.3$' ||
   fail "--vary did not set the bean-on-bean friction of the decks in OUT/cases"
+# --vary-for: one condition's deck only, after the --vary entries
+for run in soy12_d40:20 soy12_d50:30 soy12_d60:20; do
+  grep -q "^  set Maximum discharge time = ${run#*:}\$" "$work/out1/cases/${run%:*}.prm" ||
+    fail "${run%:*}.prm in OUT/cases has not Maximum discharge time = ${run#*:}: $(grep 'Maximum discharge' "$work/out1/cases/${run%:*}.prm")"
+done
+if "$campaign" --commit HEAD --out "$work/out1" --vary-for 'soy13_d50:Procedure/Maximum discharge time=30' > "$work/bad.txt" 2>&1 ||
+   ! grep -q 'there is no condition soy13_d50' "$work/bad.txt"; then
+  fail "--vary-for of a condition without a deck: $(cat "$work/bad.txt")"
+fi
 t1=$(simulated "$work/out1/runs/soy12_d40/seed1.log")
 [[ -n $t1 ]] || fail "sitting 1's soy12_d40 run printed no progress"
 
 # Sitting 2, another machine: OUT is empty; the parked runs are unpacked and continue.
 "$campaign" --commit HEAD --out "$work/out2" --record "$work/record" --moisture 12 --jobs 2 --hours 0.005 \
-  --seeds 1 --vary 'Particle-particle/Friction=0.3' \
+  --seeds 1 --vary 'Particle-particle/Friction=0.3' --vary 'Procedure/Maximum discharge time=20' \
+  --vary-for 'soy12_d50:Procedure/Maximum discharge time=30' \
   > "$work/sitting2.txt" 2>&1 || fail "sitting 2 exited $?: $(tail -5 "$work/sitting2.txt")"
 grep -q 'soy12_d40/seed1 unpacked from' "$work/sitting2.txt" || fail "sitting 2 did not unpack: $(head -5 "$work/sitting2.txt")"
 grep -q '2 continued from their checkpoints' "$work/sitting2.txt" ||
