@@ -90,20 +90,31 @@ def rate_by_discharged_share(times, masses, windows=10):
             for a, b in zip(edges, edges[1:])]
 
 
-def steady_rate(times, masses, until_s=None):
-    """(rate kg/s, time s of the last sample read): the least-squares slope of the load cell over
-    20-80 % of the mass discharged, as silo's steady_flow_rate takes it over a whole discharge; with
-    until_s, of the mass discharged by until_s after the gate opened (the samples up to then only)."""
-    pts = [(t, m) for t, m in zip(times, masses) if until_s is None or t <= until_s + 1e-9]
-    if not pts:
-        return 0.0, 0.0
-    total = max(m for _, m in pts)
-    window = [(t, m) for t, m in pts if 0.2 * total <= m <= 0.8 * total]
+def load_cell_until(times, masses, until_s):
+    """The load cell as a run whose deck stopped it at Maximum discharge time = until_s would have
+    read it: the samples up to and including the first at or after until_s (silo checks its time
+    limit at each sample, after writing it). Returns (times, masses, cut): cut is True when the
+    run's own samples went on beyond that one (it was still going, or its stop came later)."""
+    for i, t in enumerate(times):
+        if t >= until_s:
+            return times[:i + 1], masses[:i + 1], i + 1 < len(times)
+    return times, masses, False
+
+
+def steady_rate(times, masses):
+    """The least-squares slope (kg/s) of the load cell over 20-80 % of the mass discharged, as
+    silo's steady_flow_rate takes it (dem/src/silo_discharge.cpp); 0 with fewer than two samples
+    in the window."""
+    if not masses:
+        return 0.0
+    total = max(masses)
+    window = [(t, m) for t, m in zip(times, masses) if 0.2 * total <= m <= 0.8 * total]
     n = len(window)
     st, sm = sum(t for t, _ in window), sum(m for _, m in window)
     stt, stm = sum(t * t for t, _ in window), sum(t * m for t, m in window)
     denom = n * stt - st * st
-    return ((n * stm - st * sm) / denom if n >= 2 and denom > 0 else 0.0), pts[-1][0]
+    return (n * stm - st * sm) / denom if n >= 2 and denom > 0 else 0.0
+
 
 def deck_entry(parameters, path):
     """The value (a string, as the deck spells it) of the entry `path` ("Section/Entry",

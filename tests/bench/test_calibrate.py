@@ -84,11 +84,13 @@ def write_campaign(folder, mu, jammed=(), unfinished=(), seeds=(1,), change=None
     return folder
 
 
-def write_load_cells(folder, end_s, limit_s=None, stops=None):
-    """Give every flowing run of a grid point a load cell (dem/mass.csv, 0.01 s samples): its
-    summary's rate W for the first 10 s after the gate opened, W / 2 after that, to end_s (or
-    stops[d] for orifice d). The summary's rate becomes that of the whole profile, and a run ending
-    at its deck's time limit (limit_s, or the stop) says so (time-limit, not emptied)."""
+def write_load_cells(folder, end_s, limit_s=None, stops=None, jam_after=None):
+    """Give every flowing run of a grid point a load cell (dem/mass.csv, 0.01 s samples summed as
+    silo sums them): its summary's rate W for the first 10 s after the gate opened, W / 2 after
+    that, to end_s (or stops[d] for orifice d). The summary's rate becomes that of the whole
+    profile, and a run ending at its deck's time limit (limit_s, or the stop) says so (time-limit,
+    not emptied). jam_after {(d, seed): t}: that run flows at W until t, then no bean leaves, and
+    it ends jammed 2 s later (the decks' Jam time)."""
     for condition in os.listdir(os.path.join(folder, "runs")):
         d = int(condition.split("_d")[1])
         for seed_dir in os.listdir(os.path.join(folder, "runs", condition)):
@@ -98,20 +100,32 @@ def write_load_cells(folder, end_s, limit_s=None, stops=None):
                 continue
             with open(summary_path) as f:
                 s = json.load(f)
-            if s["jammed"]:
+            jam_at = (jam_after or {}).get((d, int(seed_dir[4:])))
+            if s["jammed"] and jam_at is None:
                 continue
-            w, end = s["flow_rate_kg_s"], (stops or {}).get(d, end_s)
-            times = [k * 0.01 for k in range(int(round(end / 0.01)) + 1)]
-            masses = [w * t if t <= 10 else w * 10 + 0.5 * w * (t - 10) for t in times]
+            with open(os.path.join(run, "manifest.json")) as f:
+                friction = float(json.load(f)["parameters"]["Particle-particle"]["Friction"])
+            w = rate(friction, d) if jam_at is not None else s["flow_rate_kg_s"]
+            end = jam_at + 2 if jam_at is not None else (stops or {}).get(d, end_s)
+            times, t = [], 0.0
+            while True:  # to the first sample at or after the end, where silo stops
+                times.append(t)
+                if t >= end:
+                    break
+                t += 0.01
+            masses = [w * min(t, jam_at) if jam_at is not None else w * t if t <= 10 else w * 10 + 0.5 * w * (t - 10)
+                      for t in times]
             with open(os.path.join(run, "dem", "mass.csv"), "w") as f:
                 f.write("# Load cell\n# against time since the gate opened\ntime_s,discharged_kg\n")
-                f.writelines(f"{t:.2f},{m:.9f}\n" for t, m in zip(times, masses))
+                f.writelines(f"{t!r},{m!r}\n" for t, m in zip(times, masses))
             lo, hi = 0.2 * masses[-1], 0.8 * masses[-1]
             pts = [(t, m) for t, m in zip(times, masses) if lo <= m <= hi]
             n, st, sm = len(pts), sum(t for t, _ in pts), sum(m for _, m in pts)
             stt, stm = sum(t * t for t, _ in pts), sum(t * m for t, m in pts)
             s["flow_rate_kg_s"] = (n * stm - st * sm) / (n * stt - st * st)
-            if limit_s is not None or stops:
+            if jam_at is not None:
+                s["flow_rate_kg_s"] = 0.0
+            elif limit_s is not None or stops:
                 s["emptied"], s["remaining_count"] = False, 100
             with open(summary_path, "w") as f:
                 json.dump(s, f)
@@ -123,7 +137,6 @@ def write_load_cells(folder, end_s, limit_s=None, stops=None):
                 with open(manifest, "w") as f:
                     json.dump(m, f)
     return folder
-
 
 def calibrate(*args):
     p = subprocess.run([sys.executable, CALIBRATE, "--moisture", "12", *args], capture_output=True, text=True)
@@ -288,23 +301,28 @@ class FitOnCampaigns(unittest.TestCase):
         rc, beyond, out = calibrate("--until", "100", "--measured", measured, *points)
         self.assertAlmostEqual(beyond["friction"], whole["friction"], delta=1e-9, msg=out)
 
-    def test_until_lets_the_time_limits_differ_and_refuses_a_fitted_run_stopped_before_it(self):
+    def test_until_lets_the_time_limits_differ_and_refuses_a_run_stopped_before_it(self):
         measured = write_measured(self.dir, jam_40=True)
-        # 40 mm stopped at 8 s (the study saw it jam: its jam share alone counts), the others at 12 s
+        # 40 mm: two seeds jam within the first 10 s, one flows; runs stopped at 10 s and at 12 s
         points = [write_load_cells(self.point(mu, seeds_for={40: (1, 2, 3)}, jammed={(40, 1), (40, 2)}), end_s=12,
-                                   stops={40: 8}) for mu in (0.0, 0.1, 0.2)]
+                                   stops={40: 10}, jam_after={(40, 1): 3.0, (40, 2): 7.5}) for mu in (0.0, 0.1, 0.2)]
         rc, fit, out = calibrate("--measured", measured, *points)
         self.assertNotEqual(rc, 0)
         self.assertIn("in more than the friction and the orifice: Procedure/Maximum discharge time", out)
         rc, fit, out = calibrate("--until", "10", "--measured", measured, *points)
         self.assertEqual(rc, 0, out)
-        self.assertIn("soy12_d40/seed3 stopped before 10 s; it flowed", out)
+        self.assertEqual(fit["admissible"], [0.0, 0.1, 0.2], out)
         self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011, msg=out)
+        # at 9 s, seed 2's jam (its last bean at 7.5 s, 2 s of none to 9.5 s) is not seen yet: 1 jam of 3
+        rc, fit, out = calibrate("--until", "9", "--measured", measured, *points)
+        self.assertIn("soy12_d40 seed 2 jammed after 9 s: under --until it has flowed", out)
+        self.assertIsNone(fit["friction"], out)
+        self.assertIn("no admissible friction on the grid", out)
         short = write_load_cells(self.point(0.3, seeds_for={40: (1, 2, 3)}, jammed={(40, 1), (40, 2)}), end_s=12,
-                                 stops={40: 8, 50: 9})
+                                 stops={40: 8}, jam_after={(40, 1): 3.0, (40, 2): 4.0})
         rc, fit, out = calibrate("--until", "10", "--measured", measured, *points, short)
         self.assertNotEqual(rc, 0)
-        self.assertIn("soy12_d50/seed1 was stopped by its time limit before --until 10 s, and its rate is fitted", out)
+        self.assertIn("soy12_d40 seed 3 was stopped by its time limit before --until 10 s", out)
         scan = os.path.join(self.dir, "scan.csv")
         with open(scan, "w") as f:
             f.write("run,Particle-particle/Friction,Geometry/Orifice diameter,seed,flow_rate_kg_s,jammed,outcome\n")

@@ -76,16 +76,22 @@ class RateAlongTheDischarge(unittest.TestCase):
     def test_the_steady_rate_of_the_first_seconds_is_the_early_slope(self):
         # 0.7 kg/s after a 1 s start at rest, for 10 s, then 0.35 kg/s: by 8 s the load cell has 4.9 kg
         # and 20-80 % of it (0.98-3.92 kg) lies on the 0.7 kg/s line; the whole discharge mixes both.
-        times = [0.01 * k for k in range(2001)]
+        # The sample times are summed as silo sums them, so the "8 s" sample reads a little under 8.
+        times, t = [], 0.0
+        for _ in range(2001):
+            times.append(t)
+            t += 0.01
         masses = [0.0 if t < 1 else 0.7 * (t - 1) if t <= 11 else 7.0 + 0.35 * (t - 11) for t in times]
-        w, last = silo_results.steady_rate(times, masses, 8.0)
-        self.assertAlmostEqual(w, 0.7, places=9)
-        self.assertAlmostEqual(last, 8.0, places=9)
-        whole, last = silo_results.steady_rate(times, masses)
-        self.assertAlmostEqual(last, 20.0, places=9)
+        cut_t, cut_m, cut = silo_results.load_cell_until(times, masses, 8.0)
+        self.assertTrue(cut)
+        self.assertGreaterEqual(cut_t[-1], 8.0)  # the first sample at or after the limit, where silo stops
+        self.assertLess(cut_t[-2], 8.0)
+        self.assertAlmostEqual(silo_results.steady_rate(cut_t, cut_m), 0.7, places=9)
+        whole = silo_results.steady_rate(times, masses)
         self.assertLess(whole, 0.69)
         self.assertGreater(whole, 0.36)
-        self.assertEqual(silo_results.steady_rate(times, masses, 0.5), (0.0, 0.5))  # nothing out yet
+        self.assertEqual(silo_results.load_cell_until(times, masses, 30.0), (times, masses, False))
+        self.assertEqual(silo_results.steady_rate(*silo_results.load_cell_until(times, masses, 0.5)[:2]), 0.0)
 
     def test_no_discharge_has_no_shares(self):
         self.assertEqual(silo_results.rate_by_discharged_share([0.0, 1.0], [0.0, 0.0]), [])
