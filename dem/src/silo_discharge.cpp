@@ -90,6 +90,13 @@ double phase_eta_s(double elapsed_s, double fraction_start, double fraction_now)
   return elapsed_s * (1.0 - fraction_now) / progress;
 }
 
+double discharge_fraction_done(double discharged_kg, double charge_kg, double discharge_time_s,
+                               double max_discharge_time_s) {
+  const double by_mass = charge_kg > 0.0 ? discharged_kg / charge_kg : 0.0;
+  const double by_time = max_discharge_time_s > 0.0 ? discharge_time_s / max_discharge_time_s : 0.0;
+  return std::clamp(std::max(by_mass, by_time), 0.0, 1.0);
+}
+
 void SiloDischarge::maybe_progress(const Observers& obs, DischargePhase phase, double fraction_done) {
   if (!obs.progress) return;
   const double now = wall_clock_s();
@@ -290,7 +297,8 @@ SiloDischargeResult SiloDischarge::run(const Observers& obs) {
         }
         if (t >= settings_.max_discharge_time_s) break;
       }
-      maybe_progress(obs, DischargePhase::discharge, charge > 0 ? last_mass_kg_ / charge : 0.0);
+      maybe_progress(obs, DischargePhase::discharge,
+                     discharge_fraction_done(last_mass_kg_, charge, t, settings_.max_discharge_time_s));
       if (stop_requested(DischargePhase::discharge)) return result;
     }
     phase_ = DischargePhase::done;

@@ -218,4 +218,12 @@ TEST(Progress, PhaseEtaCountsThePaceFromWhereThisProcessEnteredThePhase) {
   EXPECT_LT(phase_eta_s(10.0, 0.5, 0.5), 0.0);  // no progress yet: no estimate
 }
 
+TEST(Progress, ADischargeIsDoneByItsChargeOrItsTimeLimitWhicheverComesFirst) {
+  // 7 kg at 0.1 kg/s would take 70 s; a 12 s limit ends it first: 6 s in it is half done, not 8.6 %.
+  EXPECT_DOUBLE_EQ(discharge_fraction_done(0.6, 7.0, 6.0, 12.0), 0.5);
+  EXPECT_DOUBLE_EQ(discharge_fraction_done(3.5, 7.0, 6.0, 120.0), 0.5);  // the charge first
+  EXPECT_DOUBLE_EQ(discharge_fraction_done(0.0, 0.0, 0.0, 120.0), 0.0);
+  EXPECT_DOUBLE_EQ(discharge_fraction_done(7.0, 7.0, 130.0, 120.0), 1.0);
+}
+
 }  // namespace silo::dem

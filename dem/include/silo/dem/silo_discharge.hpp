@@ -74,6 +74,11 @@ double steady_flow_rate(const std::vector<LoadCellSample>& samples, double total
 /// not zero for a run resumed in the middle of the phase.
 double phase_eta_s(double elapsed_s, double fraction_start, double fraction_now);
 
+/// How much of a discharge is done: it ends when the charge has left or at the time limit,
+/// whichever comes first, so the larger of the two shares (0..1); the progress line's ETA.
+double discharge_fraction_done(double discharged_kg, double charge_kg, double discharge_time_s,
+                               double max_discharge_time_s);
+
 class SiloDischarge {
 public:
   struct Observers {
