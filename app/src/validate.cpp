@@ -138,6 +138,8 @@ void read_run_files(RunResult& r) {
   r.emptied = flag(s, "emptied");
   r.stopped_with_residue = flag(s, "stopped_with_residue");
   r.charge_kg = num(s, "charge_kg");
+  // (bodies_inserted less n_particles: the beans that went over the brim while pouring)
+  r.brim_full = num(s, "bodies_inserted") > num(s, "n_particles");
   r.flow_rate_kg_s = num(s, "flow_rate_kg_s");
   r.discharge_time_s = num(s, "discharge_time_s");
   r.mfi_v_wall_m_s = num(s, "mfi_v_wall_m_s");
@@ -920,7 +922,8 @@ int run_validation(const ValidateOptions& o) {
                         {"peak_pressure_sensor", x.peak_sensor},
                         {"peak_sensor_votes", x.peak_votes},
                         {"flow_class", x.flow_class},
-                        {"study_charge", x.study_charge}};
+                        {"study_charge", x.study_charge},
+                        {"brim_full", x.brim_full}};
     const auto put = [&](const char* key, double v) {
       c[key] = std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
     };

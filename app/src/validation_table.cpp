@@ -67,6 +67,14 @@ ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double stu
   out.study_charge =
       std::isfinite(out.charge_kg) && std::abs(out.charge_kg - study_charge_kg) <= 0.05 * study_charge_kg;
   out.discharge_time_scaled = out.finished > 0 && !out.study_charge;
+  // A lighter bed that fills the silo (the deck's charge did not fit) has the rig's fill height,
+  // where the marker layer and the sensors sit as the rig's do; one that does not fill it is a
+  // reduced charge, whose MFI and pressures are not the full silo's.
+  bool all_spilled = out.finished > 0;
+  for (const SeedOutcome& s : seeds)
+    if (s.finished && !s.brim_full) all_spilled = false;
+  out.brim_full = !out.study_charge && all_spilled;
+  const bool rig_fill = out.study_charge || out.brim_full;
   out.mfi_seeds = static_cast<unsigned int>(mfi.size());
   out.flow_class = out.finished == 0 ? "" : flow_class_of(out.jammed, sample_mean(mfi));
   for (const auto& [sensor, n] : votes)
@@ -118,7 +126,7 @@ ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double stu
   const std::string reduced = "n/a (reduced charge)";
   if (m->jammed || out.jammed)
     out.check_mfi = "n/a";
-  else if (!out.study_charge)
+  else if (!rig_fill)
     out.check_mfi = reduced;
   else if (!std::isfinite(out.mfi))
     out.check_mfi = "n/a (no MFI measured)";
@@ -132,7 +140,7 @@ ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double stu
   }
   if (m->peak_pressure_sensor.empty() || m->jammed || out.jammed)
     out.check_peak = "n/a";
-  else if (!out.study_charge)
+  else if (!rig_fill)
     out.check_peak = reduced;
   else if (out.peak_sensor.empty())
     out.check_peak = "n/a (no sensor reading)";

@@ -215,6 +215,36 @@ TEST(ValidationTable, AReducedChargeGetsTheStudysChargeAtItsMeanRate) {
   EXPECT_EQ(limited.check_flow, "pass");
 }
 
+TEST(ValidationTable, ALighterBedThatFillsTheSiloIsJudgedAtTheRigsFillHeight) {
+  // 7 kg of light clumps does not fit: every seed filled the silo to the brim with 5.6 kg and spilled
+  // the rest. Its MFI and peak sensor are the full silo's; its time is still the 7 kg at its rate.
+  SeedOutcome a = flowing(0.2, 0.8, {900, 800, 700, 600, 500}),
+              b = flowing(0.3, 0.6, {950, 800, 700, 600, 500});
+  a.charge_kg = b.charge_kg = 5.6;
+  a.brim_full = b.brim_full = true;
+  const MeasuredOutcome m = measured_flow(0.25, 28.0, 0.7, 0.05, "C");
+  const ConditionOutcome x = combine_seeds({a, b}, 7.0, &m);
+  EXPECT_FALSE(x.study_charge);
+  EXPECT_TRUE(x.brim_full);
+  EXPECT_TRUE(x.discharge_time_scaled);
+  EXPECT_NEAR(x.discharge_time, 7.0 / 0.25, 1e-12);
+  EXPECT_EQ(x.check_mfi, "pass");
+  EXPECT_EQ(x.check_peak, "fail");  // A against the study's C
+  // One seed that did not fill the silo makes the condition a reduced charge again.
+  b.brim_full = false;
+  const ConditionOutcome y = combine_seeds({a, b}, 7.0, &m);
+  EXPECT_FALSE(y.brim_full);
+  EXPECT_EQ(y.check_mfi, "n/a (reduced charge)");
+  EXPECT_EQ(y.check_peak, "n/a (reduced charge)");
+  // The study's charge that also spilled a few beans is just the study's charge.
+  SeedOutcome c = flowing(0.25), d = flowing(0.25);
+  c.brim_full = d.brim_full = true;
+  const ConditionOutcome z = combine_seeds({c, d}, 7.0, &m);
+  EXPECT_TRUE(z.study_charge);
+  EXPECT_FALSE(z.brim_full);
+  EXPECT_FALSE(z.discharge_time_scaled);
+}
+
 TEST(ValidationTable, PredictionsAreWrittenOnceAndAddedTo) {
   const std::string header = predictions_header;
   const std::string r20 = "20,40,no,0.3,0.01,23,0.8,0.02,mass,A", r40 = "40,40,yes,,,,,,no-flow,";

@@ -45,6 +45,9 @@ struct SeedOutcome {
   bool emptied = false;               ///< the charge left (but for the deck's Empty fraction)
   bool stopped_with_residue = false;  ///< flow stopped with a residue of a few beans: emptied
   double charge_kg = nan;
+  /// Beans went over the brim while pouring: the silo was full (the rig's fill height) with
+  /// whatever of the deck's Fill mass it held.
+  bool brim_full = false;
   double flow_rate_kg_s = nan;
   double discharge_time_s = nan;
   double mfi = nan;  ///< marker_mfi: NaN where the marker layer measured nothing
@@ -73,6 +76,9 @@ struct ConditionOutcome {
   double discharge_time = nan, discharge_time_sd = nan;  ///< NaN when a flowing seed hit the time limit
   bool discharge_time_scaled = false;  ///< a reduced charge: the study's charge at the simulated rate
   bool study_charge = false;           ///< the runs' charge is the study's (within 5 %)
+  /// Short of the study's charge only because the silo was full to the brim (every finished seed
+  /// spilled while pouring): the rig's fill height, so its MFI and peak sensor are judged.
+  bool brim_full = false;
   double mfi = nan, mfi_sd = nan;
   std::string flow_class;
   /// The sensor with the highest pressure over the middle half of the discharge, averaged over the
