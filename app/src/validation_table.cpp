@@ -44,11 +44,13 @@ ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double stu
   std::vector<double> rate, time, mfi, charge;
   std::map<std::string, unsigned int> votes;
   std::array<std::vector<double>, 5> pressure;
+  unsigned int spilled = 0;  // finished seeds whose pour went over the brim
   for (const SeedOutcome& s : seeds) {
     ++out.runs;
     if (!s.finished) continue;
     ++out.finished;
     charge.push_back(s.charge_kg);
+    if (s.brim_full) ++spilled;
     if (s.jammed) {
       ++out.jams;
       continue;
@@ -70,10 +72,7 @@ ConditionOutcome combine_seeds(const std::vector<SeedOutcome>& seeds, double stu
   // A lighter bed that fills the silo (the deck's charge did not fit) has the rig's fill height,
   // where the marker layer and the sensors sit as the rig's do; one that does not fill it is a
   // reduced charge, whose MFI and pressures are not the full silo's.
-  bool all_spilled = out.finished > 0;
-  for (const SeedOutcome& s : seeds)
-    if (s.finished && !s.brim_full) all_spilled = false;
-  out.brim_full = !out.study_charge && all_spilled;
+  out.brim_full = !out.study_charge && out.finished > 0 && spilled == out.finished;
   const bool rig_fill = out.study_charge || out.brim_full;
   out.mfi_seeds = static_cast<unsigned int>(mfi.size());
   out.flow_class = out.finished == 0 ? "" : flow_class_of(out.jammed, sample_mean(mfi));
