@@ -7,6 +7,7 @@ and a summary), as bench/validation-campaign leaves them, and as a friction-scan
 import copy
 import json
 import os
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -198,6 +199,33 @@ class FitOnCampaigns(unittest.TestCase):
         self.assertTrue(fit["on_edge"])
         self.assertIn("the measured jams rule out the frictions below it", out)
 
+    def test_where_no_friction_jams_the_fit_is_the_rates_alone_bounded_from_below(self):
+        # The study saw 40 mm jam; the model flows there at every friction. The rates alone point at
+        # MU_STAR, between 0.1 and 0.2; bounded from below at 0.15 (a drier moisture's fit), the fit
+        # is the bound, on the edge; a measured flow that jams still rules its point out.
+        measured = write_measured(self.dir, jam_40=True)
+        points = [self.point(mu) for mu in (0.0, 0.1, 0.2)]
+        rc, fit, out = calibrate("--measured", measured, *points)
+        self.assertEqual(rc, 0, out)
+        self.assertFalse(fit["jams_reproduced"])
+        self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011, msg=out)
+        self.assertFalse(fit["on_edge"], out)
+        rc, fit, out = calibrate("--at-least", "0.15", "--measured", measured, *points)
+        self.assertEqual(rc, 0, out)
+        self.assertAlmostEqual(fit["friction"], 0.15, delta=1e-9, msg=out)
+        self.assertTrue(fit["on_edge"], out)
+        self.assertIn("the lower bound --at-least", out)
+        rc, fit, out = calibrate("--at-least", "0.15", "--measured", measured, points[0], points[1],
+                                 write_campaign(os.path.join(self.dir, "jam50"), 0.2, jammed={(50, 1)}))
+        self.assertNotEqual(rc, 0, out)
+        self.assertIsNone(fit["friction"], out)
+        self.assertIn("no admissible friction on the grid [0.0, 0.1, 0.2] from 0.15 up: the measured jams and flows", out)
+        # where a friction of the grid jams 40 mm, the jam holds the fit as before (0.2, not the rates' 0.13)
+        rc, fit, out = calibrate("--measured", measured, points[0], points[1],
+                                 write_campaign(os.path.join(self.dir, "jam40"), 0.2, jammed={(40, 1)}))
+        self.assertTrue(fit["jams_reproduced"], out)
+        self.assertAlmostEqual(fit["friction"], 0.2, delta=1e-9, msg=out)
+
     def test_a_jam_in_one_seed_of_two_decides_for_the_jam(self):
         measured = write_measured(self.dir, jam_40=True)
         rc, fit, out = calibrate("--measured", measured, self.point(0.1, seeds=(1, 2), jammed={(40, 2)}))
@@ -256,16 +284,49 @@ class FitOnCampaigns(unittest.TestCase):
         self.assertEqual(fit["admissible"], [0.2, 0.3])
 
     def test_a_seed_not_started_refuses_the_grid_point_unless_partial(self):
+        # One of the two finished 40 mm seeds jammed: the third (not started) decides the jam share.
         measured = write_measured(self.dir, jam_40=True)
-        a = self.point(0.2, seeds_for={40: (1, 2)})  # the manifest below says three at 40 mm
+        a = self.point(0.2, seeds_for={40: (1, 2)}, jammed={(40, 1)})  # the manifest below says three at 40 mm
         with open(os.path.join(a, "manifest.json"), "w") as f:
             json.dump({"seeds": 1, "seeds_for": {"soy12_d40": 3}}, f)
         rc, fit, out = calibrate("--measured", measured, a)
         self.assertNotEqual(rc, 0)
-        self.assertIn("not finished: soy12_d40 seed 3 (not started, or running)", out)
+        self.assertIsNone(fit, out)
+        self.assertIn("not finished: soy12_d40 seed 3 (not started, or running); a grid point is fitted", out)
         rc, fit, out = calibrate("--partial", "--measured", measured, a)
         self.assertIn("soy12_d40 seed 3 (not started, or running) has not finished; left out", out)
-        self.assertIn("(0.002, 2, 0)", out)  # 40 mm on the two finished seeds
+        self.assertIn(f"{rate(0.2, 40) * 1.01:.3f} (nan, 2, 1)", out)  # 40 mm on the two finished seeds
+        self.assertEqual(fit["admissible"], [0.2], out)  # one jam in two: half
+
+    def test_a_point_its_finished_runs_rule_out_is_taken_without_its_other_seeds_and_orifices(self):
+        # The probe of bench/validation-campaign --conditions: at 0.1 only 40 mm has run, and two of
+        # the three seeds planned there flowed where the study saw a jam; the third cannot make it
+        # half. The point is out, with no --partial and no 50 or 60 mm; 0.2 and 0.3 are whole.
+        measured = write_measured(self.dir, jam_40=True)
+        probe = self.point(0.1, seeds_for={40: (1, 2)})
+        for d in (50, 60):
+            shutil.rmtree(os.path.join(probe, "runs", f"soy12_d{d}"))
+        with open(os.path.join(probe, "manifest.json"), "w") as f:
+            json.dump({"seeds": 1, "seeds_for": {"soy12_d40": 3}}, f)
+        points = [probe, self.point(0.2, seeds=(1, 2), jammed={(40, 1), (40, 2)}),
+                  self.point(0.3, seeds=(1, 2), jammed={(40, 1), (40, 2)})]
+        rc, fit, out = calibrate("--measured", measured, *points)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("taken as it is: its finished runs at 40 mm already rule friction 0.1 out", out)
+        self.assertIn(f"| 0.1 | {rate(0.1, 40) * 1.005:.3f} (0.003, 2, 0) | not run | not run | nan | no |", out)
+        self.assertEqual(fit["grid"], [0.1, 0.2, 0.3])
+        self.assertEqual(fit["admissible"], [0.2, 0.3])
+        self.assertAlmostEqual(fit["friction"], 0.2, delta=1e-9)
+        self.assertIn("the measured jams rule out the frictions below it (0.1 flows", out)
+        # A probe whose one finished seed flowed does not decide (two jams in three would still be
+        # more than half): it is refused for its missing seeds, and with --partial for its orifices.
+        os.remove(os.path.join(probe, "runs", "soy12_d40", "seed2", "dem", "summary.json"))
+        rc, fit, out = calibrate("--measured", measured, *points)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("not finished: soy12_d40 seed 2, soy12_d40 seed 3 (not started, or running)", out)
+        rc, fit, out = calibrate("--partial", "--measured", measured, *points)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("no run at (friction, orifice mm) [(0.1, 50), (0.1, 60)]", out)
 
     def test_a_seed_folder_beyond_the_campaigns_seeds_is_not_read(self):
         measured = write_measured(self.dir)
@@ -316,8 +377,11 @@ class FitOnCampaigns(unittest.TestCase):
         # at 9 s, seed 2's jam (its last bean at 7.5 s, 2 s of none to 9.5 s) is not seen yet: 1 jam of 3
         rc, fit, out = calibrate("--until", "9", "--measured", measured, *points)
         self.assertIn("soy12_d40 seed 2 jammed after 9 s: under --until it has flowed", out)
-        self.assertIsNone(fit["friction"], out)
-        self.assertIn("no admissible friction on the grid", out)
+        # (no friction of the grid jams 40 mm then: the fit is the rates' alone, and says so)
+        self.assertFalse(fit["jams_reproduced"], out)
+        self.assertEqual(fit["admissible"], [], out)
+        self.assertIn("no friction on the grid [0.0, 0.1, 0.2] jams 40 mm in half its seeds as the study saw", out)
+        self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011, msg=out)
         short = write_load_cells(self.point(0.3, seeds_for={40: (1, 2, 3)}, jammed={(40, 1), (40, 2)}), end_s=12,
                                  stops={40: 8}, jam_after={(40, 1): 3.0, (40, 2): 4.0})
         rc, fit, out = calibrate("--until", "10", "--measured", measured, *points, short)

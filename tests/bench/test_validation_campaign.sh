@@ -4,7 +4,8 @@
 # OUT, the same RECORD) unpacks them and the runs continue from their checkpoints, further on in
 # simulated time; a parked run that finishes has its archive removed; --park-only packs without a
 # sitting; contradicting options are refused. The
-# sittings run the decks with an entry replaced (--vary, as a point of a fit does) and one seed.
+# sittings run the decks with an entry replaced (--vary, as a point of a fit does) and one seed;
+# --conditions runs one condition's.
 # Two sittings of 18 s on the 12 % full decks, two runs at a time, and two on 50 g charges that
 # finish (about a minute and a half).
 #   test_validation_campaign.sh SOURCE_DIR BUILD_DIR
@@ -79,6 +80,18 @@ grep -q "$parked_tiny/seed1 finished: removed" "$work/tiny2.txt" || fail "no arc
 for run in soy12_d40 soy12_d50 soy12_d60; do
   [[ -f $work/record_tiny/runs/$run/seed1/dem/summary.json ]] || fail "$run's finished run is not in RECORD"
 done
+
+# --conditions: only the named conditions' decks in OUT/cases, only their runs; an unknown one refused.
+"$campaign" "${tiny[@]}" --record "$work/record_probe" --out "$work/probe" --conditions soy12_d50 --hours 0.05 \
+  > "$work/probe.txt" 2>&1 || fail "the --conditions sitting exited $?: $(tail -5 "$work/probe.txt")"
+grep -q 'every run (seeds 1-1) of 12 % of soy12_d50 has finished' "$work/probe.txt" ||
+  fail "the --conditions sitting did not finish its one run: $(tail -5 "$work/probe.txt")"
+[[ $(ls "$work/probe/cases") == soy12_d50.prm && $(ls "$work/record_probe/runs") == soy12_d50 ]] ||
+  fail "--conditions soy12_d50 ran more: cases $(ls "$work/probe/cases"), runs $(ls "$work/record_probe/runs")"
+if "$campaign" "${tiny[@]}" --out "$work/probe" --conditions soy12_d45 > "$work/bad.txt" 2>&1 ||
+   ! grep -q 'there is no condition soy12_d45' "$work/bad.txt"; then
+  fail "--conditions of a condition without a deck: $(cat "$work/bad.txt")"
+fi
 
 # --park-only packs without a sitting; --park-only with --no-park is refused.
 rm -rf "$work/record/parked"
