@@ -197,7 +197,7 @@ class FitOnCampaigns(unittest.TestCase):
         self.assertEqual(fit["admissible"], [0.2, 0.3])
         self.assertAlmostEqual(fit["friction"], 0.2, delta=1e-9)
         self.assertTrue(fit["on_edge"])
-        self.assertIn("the measured jams rule out the frictions below it", out)
+        self.assertIn("the friction below it: the measured jams rule it out (0.1 flows where the study saw a jam)", out)
 
     def test_where_no_friction_jams_the_fit_is_the_rates_alone_bounded_from_below(self):
         # The study saw 40 mm jam; the model flows there at every friction. The rates alone point at
@@ -219,12 +219,47 @@ class FitOnCampaigns(unittest.TestCase):
                                  write_campaign(os.path.join(self.dir, "jam50"), 0.2, jammed={(50, 1)}))
         self.assertNotEqual(rc, 0, out)
         self.assertIsNone(fit["friction"], out)
-        self.assertIn("no admissible friction on the grid [0.0, 0.1, 0.2] from 0.15 up: the measured jams and flows", out)
+        self.assertIn("no admissible friction on the grid [0.0, 0.1, 0.2] from 0.15 up: the measured flows are not reproduced", out)
         # where a friction of the grid jams 40 mm, the jam holds the fit as before (0.2, not the rates' 0.13)
         rc, fit, out = calibrate("--measured", measured, points[0], points[1],
                                  write_campaign(os.path.join(self.dir, "jam40"), 0.2, jammed={(40, 1)}))
         self.assertTrue(fit["jams_reproduced"], out)
         self.assertAlmostEqual(fit["friction"], 0.2, delta=1e-9, msg=out)
+
+    def test_a_bound_inside_a_segment_below_the_fit_leaves_it_off_the_edge(self):
+        measured = write_measured(self.dir)
+        rc, fit, out = calibrate("--at-least", "0.11", "--measured", measured, *(self.point(mu) for mu in (0.0, 0.1, 0.2)))
+        self.assertEqual(rc, 0, out)
+        self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011, msg=out)
+        self.assertFalse(fit["on_edge"], out)
+
+    def test_a_friction_that_jams_where_the_study_saw_a_jam_keeps_the_jam_in_the_fit(self):
+        # 0.2 jams 40 mm as the study saw, but 50 mm too: no point is admissible, and the fit to the
+        # rates alone is not the answer, since the model can jam 40 mm.
+        measured = write_measured(self.dir, jam_40=True)
+        rc, fit, out = calibrate("--measured", measured, self.point(0.0), self.point(0.1),
+                                 self.point(0.2, jammed={(40, 1), (50, 1)}))
+        self.assertNotEqual(rc, 0, out)
+        self.assertIsNone(fit["friction"], out)
+        self.assertTrue(fit["jams_reproduced"], out)
+        self.assertIn("the measured jams and flows are not reproduced", out)
+
+    def test_a_point_taken_for_its_jam_alone_does_not_enter_the_fit_to_the_rates_unless_partial(self):
+        # 0.2: 40 mm flowed (ruled out, taken as it is), but only 1 of the 3 seeds planned at 50 mm has
+        # finished: its rates enter the fit to the rates alone only with --partial.
+        measured = write_measured(self.dir, jam_40=True)
+        c = self.point(0.2, seeds_for={50: (1,)})
+        with open(os.path.join(c, "manifest.json"), "w") as f:
+            json.dump({"seeds": 1, "seeds_for": {"soy12_d50": 3}}, f)
+        points = (self.point(0.0), self.point(0.1), c)
+        rc, fit, out = calibrate("--measured", measured, *points)
+        self.assertEqual(rc, 0, out)
+        self.assertAlmostEqual(fit["friction"], 0.1, delta=1e-9, msg=out)
+        self.assertTrue(fit["on_edge"], out)
+        self.assertIn("friction 0.2 has seeds not finished: left out of the fit to the rates alone", out)
+        self.assertIn("the friction above it: 0.2 has seeds not finished", out)
+        rc, fit, out = calibrate("--partial", "--measured", measured, *points)
+        self.assertAlmostEqual(fit["friction"], MU_STAR, delta=0.0011, msg=out)
 
     def test_a_jam_in_one_seed_of_two_decides_for_the_jam(self):
         measured = write_measured(self.dir, jam_40=True)
@@ -317,7 +352,7 @@ class FitOnCampaigns(unittest.TestCase):
         self.assertEqual(fit["grid"], [0.1, 0.2, 0.3])
         self.assertEqual(fit["admissible"], [0.2, 0.3])
         self.assertAlmostEqual(fit["friction"], 0.2, delta=1e-9)
-        self.assertIn("the measured jams rule out the frictions below it (0.1 flows", out)
+        self.assertIn("the friction below it: the measured jams rule it out (0.1 flows where the study saw a jam)", out)
         # A probe whose one finished seed flowed does not decide (two jams in three would still be
         # more than half): it is refused for its missing seeds, and with --partial for its orifices.
         os.remove(os.path.join(probe, "runs", "soy12_d40", "seed2", "dem", "summary.json"))

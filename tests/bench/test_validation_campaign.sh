@@ -92,6 +92,10 @@ if "$campaign" "${tiny[@]}" --out "$work/probe" --conditions soy12_d45 > "$work/
    ! grep -q 'there is no condition soy12_d45' "$work/bad.txt"; then
   fail "--conditions of a condition without a deck: $(cat "$work/bad.txt")"
 fi
+if "$campaign" "${tiny[@]}" --out "$work/probe" --conditions soy60_d40 > "$work/bad.txt" 2>&1 ||
+   ! grep -q 'soy60_d40 is not of --moisture 12' "$work/bad.txt"; then
+  fail "--conditions outside --moisture: $(cat "$work/bad.txt")"
+fi
 
 # --park-only packs without a sitting; --park-only with --no-park is refused.
 rm -rf "$work/record/parked"
