@@ -3,11 +3,10 @@
 # (checkpoint, partial outputs, log) into RECORD/parked/; a sitting on a "new machine" (an empty
 # OUT, the same RECORD) unpacks them and the runs continue from their checkpoints, further on in
 # simulated time; a parked run that finishes has its archive removed; --park-only packs without a
-# sitting; contradicting options are refused. The
-# sittings run the decks with an entry replaced (--vary, as a point of a fit does) and one seed;
-# --conditions runs one condition's.
-# Two sittings of 18 s on the 12 % full decks, two runs at a time, and two on 50 g charges that
-# finish (about a minute and a half).
+# sitting; contradicting options are refused. The sittings run the decks with an entry replaced
+# (--vary, as a point of a fit does) and one seed; --conditions runs one condition's.
+# Two sittings of 18 s on the 12 % full decks, two runs at a time, and two of one condition on a
+# 0.5 kg charge, the second to its end (about a minute and a half).
 #   test_validation_campaign.sh SOURCE_DIR BUILD_DIR
 # The campaign runs only a clean build of a commit: run it on a build of a checkout without changes.
 set -euo pipefail
@@ -37,7 +36,7 @@ done
 [[ $(ls "$work/record/parked" | wc -l) -eq 2 ]] || fail "parked more than the two runs: $(ls "$work/record/parked")"
 # One SIGTERM reaches silo validate at the budget: a second would end the runs without a checkpoint.
 if grep -q 'a second signal' "$work/sitting1.txt"; then fail "silo validate got the budget's SIGTERM twice"; fi
-grep -q 'parked in' "$work/sitting1.txt" || fail "sitting 1 does not say where it parked: $(tail -2 "$work/sitting1.txt")"
+grep -q '2 of them parked in' "$work/sitting1.txt" || fail "sitting 1 does not say where it parked: $(tail -2 "$work/sitting1.txt")"
 grep -A12 '^subsection Particle-particle' "$work/out1/cases/soy12_d40.prm" | grep -q '^  set Friction = 0.3$' ||
   fail "--vary did not set the bean-on-bean friction of the decks in OUT/cases"
 # --vary-for: one condition's deck only, after the --vary entries
@@ -64,30 +63,26 @@ t2=$(simulated "$work/out2/runs/soy12_d40/seed1.log")
 awk -v a="$t1" -v b="$t2" 'BEGIN { exit !(b > a) }' || fail "soy12_d40 did not get further: t = $t1 s, then $t2 s"
 
 # A parked run that finishes in the next sitting: its archive is removed and its files are kept in
-# RECORD. (A 50 g charge, about 160 beans: the whole sitting takes some 20 s.)
-tiny=(--commit HEAD --record "$work/record_tiny" --moisture 12 --jobs 2 --seeds 1 --vary 'Procedure/Fill mass=0.05')
+# RECORD; --conditions runs only the named condition (only its deck in OUT/cases). A 0.5 kg charge
+# through 60 mm, about 1,600 beans, takes some 15 s of a core: the 3.6 s sitting stops it in its time
+# loop, past its setup (a run signalled in its setup has no checkpoint to park), whatever the load.
+tiny=(--commit HEAD --record "$work/record_tiny" --moisture 12 --conditions soy12_d60 --jobs 2 --seeds 1
+      --vary 'Procedure/Fill mass=0.5')
 "$campaign" "${tiny[@]}" --out "$work/tiny1" --hours 0.001 > "$work/tiny1.txt" 2>&1 ||
-  fail "the short sitting of the 50 g charges exited $?: $(tail -5 "$work/tiny1.txt")"
-# (which run is still going when the budget ends depends on the machine's speed: take the one parked)
-parked_tiny=$(ls "$work/record_tiny/parked" 2> /dev/null | head -1)
-[[ $parked_tiny == soy12_d*_seed1.tar.xz ]] || fail "the 50 g sitting parked nothing: $(tail -5 "$work/tiny1.txt")"
-parked_tiny=${parked_tiny%_seed1.tar.xz}
+  fail "the short sitting of the 0.5 kg charge exited $?: $(tail -5 "$work/tiny1.txt")"
+[[ -f $work/record_tiny/parked/soy12_d60_seed1.tar.xz ]] || fail "the 0.5 kg sitting parked nothing: $(tail -5 "$work/tiny1.txt")"
+grep -q '1 of them parked in' "$work/tiny1.txt" || fail "the 0.5 kg sitting does not count what it parked: $(tail -2 "$work/tiny1.txt")"
 "$campaign" "${tiny[@]}" --out "$work/tiny2" --hours 0.05 > "$work/tiny2.txt" 2>&1 ||
-  fail "the 50 g charges' second sitting exited $?: $(tail -5 "$work/tiny2.txt")"
-grep -q 'every run (seeds 1-1) of 12 % has finished' "$work/tiny2.txt" || fail "the 50 g charges did not finish: $(tail -5 "$work/tiny2.txt")"
-grep -q "$parked_tiny/seed1 finished: removed" "$work/tiny2.txt" || fail "no archive removed: $(tail -8 "$work/tiny2.txt")"
+  fail "the 0.5 kg charge's second sitting exited $?: $(tail -5 "$work/tiny2.txt")"
+grep -q 'every run (seeds 1-1) of 12 % of soy12_d60 has finished' "$work/tiny2.txt" ||
+  fail "the 0.5 kg charge did not finish: $(tail -5 "$work/tiny2.txt")"
+grep -q 'soy12_d60/seed1 finished: removed' "$work/tiny2.txt" || fail "no archive removed: $(tail -8 "$work/tiny2.txt")"
 [[ -z $(ls "$work/record_tiny/parked" 2> /dev/null) ]] || fail "archives of finished runs left: $(ls "$work/record_tiny/parked")"
-for run in soy12_d40 soy12_d50 soy12_d60; do
-  [[ -f $work/record_tiny/runs/$run/seed1/dem/summary.json ]] || fail "$run's finished run is not in RECORD"
-done
+[[ -f $work/record_tiny/runs/soy12_d60/seed1/dem/summary.json ]] || fail "the finished run is not in RECORD"
+[[ $(ls "$work/tiny2/cases") == soy12_d60.prm && $(ls "$work/record_tiny/runs") == soy12_d60 ]] ||
+  fail "--conditions soy12_d60 ran more: cases $(ls "$work/tiny2/cases"), runs $(ls "$work/record_tiny/runs")"
 
-# --conditions: only the named conditions' decks in OUT/cases, only their runs; an unknown one refused.
-"$campaign" "${tiny[@]}" --record "$work/record_probe" --out "$work/probe" --conditions soy12_d50 --hours 0.05 \
-  > "$work/probe.txt" 2>&1 || fail "the --conditions sitting exited $?: $(tail -5 "$work/probe.txt")"
-grep -q 'every run (seeds 1-1) of 12 % of soy12_d50 has finished' "$work/probe.txt" ||
-  fail "the --conditions sitting did not finish its one run: $(tail -5 "$work/probe.txt")"
-[[ $(ls "$work/probe/cases") == soy12_d50.prm && $(ls "$work/record_probe/runs") == soy12_d50 ]] ||
-  fail "--conditions soy12_d50 ran more: cases $(ls "$work/probe/cases"), runs $(ls "$work/record_probe/runs")"
+# --conditions: an unknown condition and one outside --moisture are refused.
 if "$campaign" "${tiny[@]}" --out "$work/probe" --conditions soy12_d45 > "$work/bad.txt" 2>&1 ||
    ! grep -q 'there is no condition soy12_d45' "$work/bad.txt"; then
   fail "--conditions of a condition without a deck: $(cat "$work/bad.txt")"
