@@ -63,13 +63,20 @@ t2=$(simulated "$work/out2/runs/soy12_d40/seed1.log")
 awk -v a="$t1" -v b="$t2" 'BEGIN { exit !(b > a) }' || fail "soy12_d40 did not get further: t = $t1 s, then $t2 s"
 
 # A parked run that finishes in the next sitting: its archive is removed and its files are kept in
-# RECORD; --conditions runs only the named condition (only its deck in OUT/cases). A 0.5 kg charge
-# through 60 mm, about 1,600 beans, takes some 15 s of a core: the 3.6 s sitting stops it in its time
-# loop, past its setup (a run signalled in its setup has no checkpoint to park), whatever the load.
+# RECORD; --conditions runs only the named condition (only its deck in OUT/cases). The first sitting
+# is stopped by a SIGTERM of the script (as Ctrl-C stops one) once the run has begun its fill, in its
+# time loop: a run signalled in its setup has no checkpoint to park, and a budget alone races the
+# machine's load. A 0.5 kg charge through 60 mm, about 1,600 beans, takes some 15 s of a core.
 tiny=(--commit HEAD --record "$work/record_tiny" --moisture 12 --conditions soy12_d60 --jobs 2 --seeds 1
       --vary 'Procedure/Fill mass=0.5')
-"$campaign" "${tiny[@]}" --out "$work/tiny1" --hours 0.001 > "$work/tiny1.txt" 2>&1 ||
-  fail "the short sitting of the 0.5 kg charge exited $?: $(tail -5 "$work/tiny1.txt")"
+"$campaign" "${tiny[@]}" --out "$work/tiny1" --hours 0.05 > "$work/tiny1.txt" 2>&1 &
+sitting=$!
+for _ in $(seq 1200); do
+  if grep -qs ' s: fill$' "$work/tiny1/runs/soy12_d60/seed1.log"; then break; fi
+  sleep 0.1
+done
+kill -TERM "$sitting"
+wait "$sitting" || fail "the stopped sitting of the 0.5 kg charge exited $?: $(tail -5 "$work/tiny1.txt")"
 [[ -f $work/record_tiny/parked/soy12_d60_seed1.tar.xz ]] || fail "the 0.5 kg sitting parked nothing: $(tail -5 "$work/tiny1.txt")"
 grep -q '1 of them parked in' "$work/tiny1.txt" || fail "the 0.5 kg sitting does not count what it parked: $(tail -2 "$work/tiny1.txt")"
 "$campaign" "${tiny[@]}" --out "$work/tiny2" --hours 0.05 > "$work/tiny2.txt" 2>&1 ||
