@@ -7,6 +7,9 @@ set_tests_properties(bench.silo_results PROPERTIES LABELS bench ENVIRONMENT PYTH
 # bench/calibrate's friction fit on made-up grid points with a closed-form optimum (about 2 s).
 add_test(NAME bench.calibrate COMMAND ${SILO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_calibrate.py)
 set_tests_properties(bench.calibrate PROPERTIES LABELS bench ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+# bench/wall-pressure-profile on a made-up run with a closed-form pressure field (under a second).
+add_test(NAME bench.wall_pressure_profile COMMAND ${SILO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/test_wall_pressure_profile.py)
+set_tests_properties(bench.wall_pressure_profile PROPERTIES LABELS bench ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
 # bench/friction-scan on a 40-bean deck (a few seconds): combinations, the table, refusals.
 add_test(NAME bench.friction_scan COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/test_friction_scan.sh ${PROJECT_SOURCE_DIR}
                                           ${CMAKE_BINARY_DIR})
