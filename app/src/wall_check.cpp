@@ -135,8 +135,13 @@ std::vector<SensorMean> sensor_means(const coupling::NumericTable& sensors,
         sum += p[r];
         ++n;
       }
-    means.push_back({s.name, s.z_center_m, s.region == geometry::WallRegion::barrel ? "barrel" : "hopper",
-                     n > 0 ? sum / static_cast<double>(n) : 0.0, n});
+    // A patch over the transition ring (sensor B) is on neither region alone.
+    const double s_centre = geometry::meridional_position_m(geometry, s.region, s.z_center_m);
+    const double s_transition = geometry.hopper_slant_length_m();
+    const bool over_transition = std::abs(s_centre - s_transition) < 0.5 * s.side_m;
+    const char* region = s.region == geometry::WallRegion::barrel ? "barrel" : "hopper";
+    if (over_transition) region = "transition";
+    means.push_back({s.name, s.z_center_m, region, n > 0 ? sum / static_cast<double>(n) : 0.0, n});
   }
   return means;
 }

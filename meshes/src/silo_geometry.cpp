@@ -186,7 +186,9 @@ std::vector<WallSensor> default_sensors(const SiloGeometry& g) {
   };
   return {
       WallSensor{"A", WallRegion::hopper, 0.5 * g.hopper_height_m(), 0.0, side},
-      barrel_sensor("B", z_t + 0.5 * side),
+      // Centred on the transition ring, half on the barrel and half on the cone: where the study puts
+      // it, and where the switch pressure of a mass-flow discharge peaks (just below the kink).
+      barrel_sensor("B", z_t),
       barrel_sensor("C", z_t + 0.100),
       barrel_sensor("D", z_t + 0.200),
       barrel_sensor("E", z_t + 0.300),

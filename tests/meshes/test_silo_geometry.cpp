@@ -216,7 +216,7 @@ TEST(Sensors, DefaultsSitWhereDocumented) {
   const std::vector<WallSensor> sensors = silo::geometry::default_sensors(g);
   ASSERT_EQ(sensors.size(), 5u);
   const std::vector<std::string> names{"A", "B", "C", "D", "E"};
-  const std::vector<double> heights{0.5 * z_t, z_t + 0.019, z_t + 0.100, z_t + 0.200, z_t + 0.300};
+  const std::vector<double> heights{0.5 * z_t, z_t, z_t + 0.100, z_t + 0.200, z_t + 0.300};
   for (std::size_t i = 0; i < 5; ++i) {
     EXPECT_EQ(sensors[i].name, names[i]);
     EXPECT_EQ(sensors[i].region, i == 0 ? WallRegion::hopper : WallRegion::barrel);
@@ -224,9 +224,9 @@ TEST(Sensors, DefaultsSitWhereDocumented) {
     EXPECT_DOUBLE_EQ(sensors[i].theta_deg, 0.0);
     EXPECT_DOUBLE_EQ(sensors[i].side_m, 0.038);
   }
-  // B is just above the transition: its lower edge (in meridional arc length) is the transition ring.
+  // B is centred on the transition ring in meridional arc length (its edges: ContainsAtThePatchEdges).
   const double s_b = silo::geometry::meridional_position_m(g, WallRegion::barrel, sensors[1].z_center_m);
-  EXPECT_NEAR(s_b - 0.019, g.hopper_slant_length_m(), 1e-15);
+  EXPECT_NEAR(s_b, g.hopper_slant_length_m(), 1e-15);
   // A's patch lies on the cone.
   const double s_a = silo::geometry::meridional_position_m(g, WallRegion::hopper, sensors[0].z_center_m);
   EXPECT_GT(s_a - 0.019, 0.0);
@@ -290,11 +290,14 @@ TEST(Sensors, ContainsAtThePatchEdges) {
   EXPECT_TRUE(silo::geometry::sensor_contains(g, a, hopper(a.z_center_m, (half - eps) / r_a * 180.0 / pi)));
   EXPECT_FALSE(silo::geometry::sensor_contains(g, a, hopper(a.z_center_m, (half + eps) / r_a * 180.0 / pi)));
 
-  // B's lower edge is the transition ring: the ring belongs to it, the cone just below does not.
+  // B is centred on the transition ring: half a side up the barrel and half a side down the cone.
   const WallSensor& b = sensors[1];
   const double z_t = g.transition_z_m();
   EXPECT_TRUE(silo::geometry::sensor_contains(g, b, barrel(z_t, 0.0)));
-  EXPECT_FALSE(silo::geometry::sensor_contains(g, b, hopper(z_t - eps, 0.0)));
+  EXPECT_TRUE(silo::geometry::sensor_contains(g, b, barrel(z_t + half - eps, 0.0)));
+  EXPECT_FALSE(silo::geometry::sensor_contains(g, b, barrel(z_t + half + eps, 0.0)));
+  EXPECT_TRUE(silo::geometry::sensor_contains(g, b, hopper(z_t - (half - eps) * std::sin(alpha), 0.0)));
+  EXPECT_FALSE(silo::geometry::sensor_contains(g, b, hopper(z_t - (half + eps) * std::sin(alpha), 0.0)));
 
   // A patch straddling the transition measures along the bent meridian.
   const WallSensor straddling{"X", WallRegion::barrel, z_t + 0.010, 0.0, 0.038};

@@ -114,7 +114,8 @@ struct WallSensor {
 /// The five sensors A-E, all at theta = 0. The study places B at the barrel-hopper transition and C
 /// above it and states no other position; these defaults are ours:
 ///   A: hopper, at mid-height of the hopper (z = h_h / 2);
-///   B: barrel, lower edge at the transition (z = z_t + side / 2);
+///   B: centred on the transition (z = z_t), its patch bent over it, half on the barrel and half on
+///      the cone (until 2026-12-23 it sat wholly on the barrel, lower edge at the transition);
 ///   C: barrel, z = z_t + 0.100 m;
 ///   D: barrel, z = z_t + 0.200 m;
 ///   E: barrel, z = z_t + 0.300 m.
