@@ -121,6 +121,50 @@ std::vector<ProfileRow> dem_pressure_profile(const std::vector<coupling::WallEle
   return rows;
 }
 
+/// The sensors a run recorded (dem/sensor_elements.csv: the wall elements each patch summed) must be
+/// this build's: the check rates the wall of the peak sensor's patch as this build places it, and a
+/// run recorded by a build that placed a sensor elsewhere (B sat wholly on the barrel before it was
+/// centred on the transition) read another patch. A patch's place is the area-weighted mean arc
+/// position of its elements; it must lie within a quarter side of the sensor's centre. A run
+/// without the file (older than it) is taken as it is. Throws DemOutputError naming the file.
+void require_recorded_sensors_here(const fs::path& dem_dir,
+                                   const std::vector<coupling::WallElement>& elements,
+                                   const geometry::SiloGeometry& geometry) {
+  const fs::path file = dem_dir / "sensor_elements.csv";
+  if (!fs::exists(file)) return;
+  const coupling::NumericTable patches = coupling::read_numeric_csv(file);
+  const std::vector<geometry::WallSensor> sensors = geometry::default_sensors(geometry);
+  std::vector<double> arc_area(sensors.size(), 0.0), area(sensors.size(), 0.0);
+  for (std::size_t r = 0; r < patches.rows(); ++r) {
+    const double k = patches["sensor_1"][r], e = patches["element_1"][r];
+    if (k < 0 || k >= static_cast<double>(sensors.size()) || e < 0 ||
+        e >= static_cast<double>(elements.size()))
+      throw coupling::DemOutputError(file, patches.line_of_row[r],
+                                     "sensor " + fixed(k, 0) + " or element " + fixed(e, 0) +
+                                         " is not one of this run's (dem/wall_elements.csv)");
+    const coupling::WallElement& el = elements[static_cast<std::size_t>(e)];
+    const Eigen::Vector3d c(el.centroid_m[0], el.centroid_m[1], el.centroid_m[2]);
+    const geometry::WallLocation at = geometry::locate_on_wall(geometry, c);
+    arc_area[static_cast<std::size_t>(k)] +=
+        el.area_m2 * geometry::meridional_position_m(geometry, at.region, at.z_m);
+    area[static_cast<std::size_t>(k)] += el.area_m2;
+  }
+  for (std::size_t k = 0; k < sensors.size(); ++k) {
+    if (area[k] <= 0.0) continue;
+    const geometry::WallSensor& sensor = sensors[k];
+    const double recorded = arc_area[k] / area[k];
+    const double here = geometry::meridional_position_m(geometry, sensor.region, sensor.z_center_m);
+    if (std::abs(recorded - here) > 0.25 * sensor.side_m)
+      throw coupling::DemOutputError(
+          file, 0,
+          "sensor " + sensor.name + " of this run sat " + fixed(recorded * 1e3, 1) +
+              " mm of wall arc above the orifice, this build's sensor " + sensor.name + " sits at " +
+              fixed(here * 1e3, 1) +
+              " mm: the run was recorded by a build that placed it elsewhere (B was centred on the "
+              "transition on 2026-12-23); check it with that build (manifest.json's git_commit)");
+  }
+}
+
 /// Mean of each sensor's normal pressure over (t0, t1] from wall_sensors.csv.
 std::vector<SensorMean> sensor_means(const coupling::NumericTable& sensors,
                                      const geometry::SiloGeometry& geometry, double t0, double t1) {
@@ -240,6 +284,7 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
 
   const fem::SiloShellSettings settings = shell_settings(params);
   const geometry::SiloGeometry& geometry = settings.geometry;
+  require_recorded_sensors_here(dem_dir, history.elements(), geometry);
   coupling::AssessmentLimits limits;
   limits.allowable_stress_Pa = check.allowable_stress_Pa;
   limits.deflection_limit_m = check.deflection_limit_m;

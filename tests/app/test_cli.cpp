@@ -633,6 +633,36 @@ TEST_F(SiloCli, CheckRefusesAShellThatIsNotTheDemWallsSilo) {
   EXPECT_FALSE(fs::exists(out / "report"));
 }
 
+// A run whose sensor B summed other wall elements than this build's B (a run recorded with another
+// placement) is refused: the check would rate the wall of a patch the gauge never read.
+TEST_F(SiloCli, CheckRefusesARunWhoseSensorsSatElsewhere) {
+  const fs::path deck = write_tiny_coupled_case(dir_);
+  const fs::path out = dir_ / "run";
+  ASSERT_EQ(run("dem " + deck.string() + " --out " + out.string()).exit_code, 0);
+  // B (sensor 1) recorded on C's elements (sensor 2), 0.1 m further up the barrel.
+  const fs::path patches = out / "dem" / "sensor_elements.csv";
+  std::stringstream moved;
+  std::size_t b_rows = 0;
+  {
+    std::ifstream in(patches);
+    for (std::string line; std::getline(in, line);) {
+      if (line.rfind("1,", 0) == 0) continue;
+      if (line.rfind("2,", 0) == 0) {
+        moved << "1," << line.substr(2) << "\n";
+        ++b_rows;
+      }
+      moved << line << "\n";
+    }
+  }
+  ASSERT_GT(b_rows, 0u);
+  std::ofstream(patches) << moved.str();
+  const Result r = run("check " + out.string());
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("sensor_elements.csv: sensor B of this run sat"), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  EXPECT_FALSE(fs::exists(out / "report"));
+}
+
 // The report as a reader sees it: headless Chromium loads DIR/report/index.html from the disk
 // (no network), its DOM holds the verdict and every figure as inline SVG with drawn curves, and
 // the screenshot of the page is not blank.

@@ -75,7 +75,7 @@ for _ in $(seq 1200); do
   if grep -qs ' s: fill$' "$work/tiny1/runs/soy12_d60/seed1.log"; then break; fi
   sleep 0.1
 done
-kill -TERM "$sitting"
+kill -TERM "$sitting" 2> /dev/null || fail "the 0.5 kg sitting ended before it was stopped: $(tail -5 "$work/tiny1.txt")"
 wait "$sitting" || fail "the stopped sitting of the 0.5 kg charge exited $?: $(tail -5 "$work/tiny1.txt")"
 [[ -f $work/record_tiny/parked/soy12_d60_seed1.tar.xz ]] || fail "the 0.5 kg sitting parked nothing: $(tail -5 "$work/tiny1.txt")"
 grep -q '1 of them parked in' "$work/tiny1.txt" || fail "the 0.5 kg sitting does not count what it parked: $(tail -2 "$work/tiny1.txt")"
