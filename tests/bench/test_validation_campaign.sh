@@ -114,4 +114,32 @@ if "$campaign" --commit HEAD --out "$work/out3" --vary 'Bogus/Entry=1' > "$work/
 fi
 grep -q "sets no 'Bogus/Entry'" "$work/bogus.txt" || fail "the refused --vary does not say why: $(cat "$work/bogus.txt")"
 [[ ! -e $work/out3 ]] || fail "a refused --vary wrote $work/out3"
+for repeat in "--vary Particle-particle/Friction=0.2 --vary Particle-particle/Friction=0.3" \
+              "--vary-for soy12_d40:Particle-particle/Friction=0.2 --vary-for soy12_d40:Particle-particle/Friction=0.3"; do
+  # (--park-only: were the repeat let through, no sitting would start)
+  # shellcheck disable=SC2086  # (the options split into words)
+  if "$campaign" --commit HEAD --out "$work/out3" --park-only $repeat > "$work/repeat.txt" 2>&1 ||
+     ! grep -q "twice: give each entry one value" "$work/repeat.txt"; then
+    fail "an entry varied twice ($repeat) was not refused: $(cat "$work/repeat.txt")"
+  fi
+done
+[[ ! -e $work/out3 ]] || fail "a refused repeated --vary wrote $work/out3"
+
+# The default RECORD's name is the same whatever the order of the --vary and --vary-for options: a
+# copy of the script in a repository of its own parks a (made-up) checkpoint into its default record.
+mkdir -p "$work/root/bench" "$work/fake/runs/soy12_d40/seed1/dem"
+cp "$campaign" "$src/bench/deck-entries.sh" "$work/root/bench/"
+ln -s "$src/cases" "$work/root/cases"
+git -C "$work/root" init -q && git -C "$work/root" -c user.name=t -c user.email=t@t commit -q --allow-empty -m t
+echo checkpoint > "$work/fake/runs/soy12_d40/seed1/dem/checkpoint.bin"
+for order in "--vary Procedure/Jam~time=3 --vary Particle-particle/Friction=0.2 --vary-for soy12_d50:Procedure/Jam~time=4 --vary-for soy12_d40:Procedure/Jam~time=5" \
+             "--vary-for soy12_d40:Procedure/Jam~time=5 --vary Particle-particle/Friction=0.2 --vary-for soy12_d50:Procedure/Jam~time=4 --vary Procedure/Jam~time=3"; do
+  args=()
+  for a in $order; do args+=("${a//\~/ }"); done  # (Jam~time: an entry name with a space)
+  "$work/root/bench/validation-campaign" --commit HEAD --out "$work/fake" --park-only "${args[@]}" > "$work/order.txt" 2>&1 ||
+    fail "--park-only with --vary exited $?: $(cat "$work/order.txt")"
+done
+records=$(ls "$work/root/results/validation")
+[[ $records == "campaign_$(git -C "$work/root" rev-parse --short=12 HEAD)_particle-particle-friction0.2_procedure-jam-time3_soy12_d40-procedure-jam-time5_soy12_d50-procedure-jam-time4" ]] ||
+  fail "the record's name depends on the order of the options, or is not the entries' in name order: $records"
 echo "validation-campaign: all checks passed"
