@@ -200,6 +200,26 @@ class PaperDecks(unittest.TestCase):
             bean_kg = make_decks.derived_density_kg_m3(m, props) * make_decks.bean_volume_m3(m, props[m])
             self.assertAlmostEqual(bean_kg * (1 - m / 100) / dry_12, 1.0, places=12)
 
+    def test_the_unmeasured_moistures_follow_step_4_of_the_procedure(self):
+        # cases/validation/README.md, step 4: 20 % and 40 % have no measured outcomes; their
+        # bean-on-bean friction is linear in moisture between the fitted 12 % and 60 % values
+        # (a refit of either end must carry to them), their density is step 1's, and the rolling
+        # friction is the one unfitted value of step 2 at every moisture.
+        sys.path.insert(0, os.path.join(ROOT, "cases", "paper"))
+        import make_decks
+
+        cal, props = make_decks.validation_parameters(), make_decks.properties()
+        self.assertEqual(sorted(cal), [12, 20, 40, 60])
+        lo, hi = cal[12]["pp_friction"], cal[60]["pp_friction"]
+        for m in (20, 40):
+            expected = lo + (hi - lo) * (m - 12) / (60 - 12)
+            self.assertAlmostEqual(cal[m]["pp_friction"], expected, delta=1e-5 * expected,  # (the file keeps six digits)
+                                   msg=f"parameters.csv: the {m} % friction is not interpolated from 12 and 60 %")
+        for m in (12, 20, 40, 60):
+            self.assertAlmostEqual(cal[m]["density_kg_m3"] / make_decks.derived_density_kg_m3(m, props), 1.0,
+                                   delta=1e-5, msg=f"parameters.csv: the {m} % density is not step 1's")
+            self.assertEqual(cal[m]["pp_rolling_friction"], cal[12]["pp_rolling_friction"])
+
     def test_time_step_within_a_fifth_of_the_rayleigh_time(self):
         sys.path.insert(0, os.path.join(ROOT, "cases", "paper"))
         import make_decks
