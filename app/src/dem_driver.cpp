@@ -815,6 +815,10 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   summary["mfi_v_center_m_s"] = marker.v_center_m_s;
   summary["mfi_n_wall"] = marker.n_wall;
   summary["mfi_n_center"] = marker.n_center;
+  // (NaN, written as null, below two markers in a class)
+  summary["mfi_v_wall_sd_m_s"] = marker.v_wall_sd_m_s;
+  summary["mfi_v_center_sd_m_s"] = marker.v_center_sd_m_s;
+  summary["mfi_standard_error"] = marker.mfi_standard_error();
   summary["mfi_window_s"] = marker.window_s;
   summary["mfi_window_closed"] = marker.window_closed;
   summary["jammed"] = result.jammed;

@@ -102,6 +102,7 @@ struct RunResult : SeedOutcome {
   double mfi_v_center_m_s = nan_value;
   double mfi_n_wall = nan_value;
   double mfi_n_center = nan_value;
+  double mfi_standard_error = nan_value;  ///< from the markers' spread (MarkerLayer::Result)
   double bulk_density_kg_m3 = nan_value;
   double wall_clock_s = nan_value;
   std::vector<double> time_s, discharged_kg;  ///< the load cell
@@ -146,6 +147,7 @@ void read_run_files(RunResult& r) {
   r.mfi_v_center_m_s = num(s, "mfi_v_center_m_s");
   r.mfi_n_wall = num(s, "mfi_n_wall");
   r.mfi_n_center = num(s, "mfi_n_center");
+  r.mfi_standard_error = num(s, "mfi_standard_error");  // (NaN from builds before it was written)
   r.mfi = marker_mfi(r.mfi_v_wall_m_s, r.mfi_v_center_m_s, r.mfi_n_wall, r.mfi_n_center);
   r.wall_clock_s = num(s, "wall_clock_s");
   if (const auto rest = s.find("rest"); rest != s.end())
@@ -460,16 +462,17 @@ void write_outputs(const ValidateOptions& o, const std::vector<Condition>& condi
   });
   write_atomically(dir / "mfi.csv", [&](std::ostream& f) {
     f << "# silo validate: the marker layer of every run (MFI = v_wall / v_center, beans tracked in each "
-         "class)\n"
+         "class; mfi_standard_error_1 from the spread of the markers' velocities, empty below two "
+         "markers in a class)\n"
       << "moisture_pct,orifice_mm,seed_1,mfi_1,v_wall_m_s,v_center_m_s,markers_wall_count,markers_center_"
          "count,"
-         "charge_kg\n";
+         "charge_kg,mfi_standard_error_1\n";
     for (const RunResult& r : runs) {
       const Condition& c = conditions[r.condition];
       f << c.moisture_pct << "," << c.orifice_mm << "," << r.seed << "," << csv_number(r.mfi) << ","
         << csv_number(r.mfi_v_wall_m_s) << "," << csv_number(r.mfi_v_center_m_s) << ","
         << csv_number(r.mfi_n_wall) << "," << csv_number(r.mfi_n_center) << "," << csv_number(r.charge_kg)
-        << "\n";
+        << "," << csv_number(r.mfi_standard_error) << "\n";
     }
   });
   write_atomically(dir / "mass_profiles.csv", [&](std::ostream& f) {

@@ -165,6 +165,13 @@ MarkerLayer::MarkerLayer(const Simulation& sim, const Settings& settings) : sett
   t0_ = sim.time_s();
 }
 
+double MarkerLayer::Result::mfi_standard_error() const {
+  if (n_wall < 2 || n_center < 2 || !(v_wall_m_s > 0.0) || !(v_center_m_s > 0.0))
+    return std::numeric_limits<double>::quiet_NaN();
+  const double w = v_wall_sd_m_s / v_wall_m_s, c = v_center_sd_m_s / v_center_m_s;
+  return mfi() * std::sqrt(w * w / static_cast<double>(n_wall) + c * c / static_cast<double>(n_center));
+}
+
 void MarkerLayer::update(const Simulation& sim) {
   if (result_.window_closed) return;
   const double t = sim.time_s() - t0_;
@@ -173,6 +180,7 @@ void MarkerLayer::update(const Simulation& sim) {
   index.reserve(sim.num_bodies());
   for (std::size_t b = 0; b < sim.num_bodies(); ++b) index.emplace(sim.body_id(b), b);
   double descent_wall = 0.0, descent_center = 0.0;
+  double squares_wall = 0.0, squares_center = 0.0;  // of the descents, for the classes' spread
   std::size_t n_wall = 0, n_center = 0;
   bool reached_end = false;
   for (const Marker& m : markers_) {
@@ -183,13 +191,23 @@ void MarkerLayer::update(const Simulation& sim) {
     }
     const double z = sim.body_position(it->second).z();
     if (z < settings_.end_z_m) reached_end = true;
-    (m.at_wall ? descent_wall : descent_center) += m.z0 - z;
+    const double descent = m.z0 - z;
+    (m.at_wall ? descent_wall : descent_center) += descent;
+    (m.at_wall ? squares_wall : squares_center) += descent * descent;
     ++(m.at_wall ? n_wall : n_center);
   }
+  // Sample sd of the markers' mean velocities (descent / t), from the sums of the descents.
+  const auto sample_sd = [t](double sum, double squares, std::size_t n) {
+    if (n < 2) return std::numeric_limits<double>::quiet_NaN();
+    const double k = static_cast<double>(n);
+    return std::sqrt(std::max(0.0, (squares - sum * sum / k) / (k - 1.0))) / t;
+  };
   result_.n_wall = n_wall;
   result_.n_center = n_center;
   result_.v_wall_m_s = n_wall > 0 ? descent_wall / static_cast<double>(n_wall) / t : 0.0;
   result_.v_center_m_s = n_center > 0 ? descent_center / static_cast<double>(n_center) / t : 0.0;
+  result_.v_wall_sd_m_s = sample_sd(descent_wall, squares_wall, n_wall);
+  result_.v_center_sd_m_s = sample_sd(descent_center, squares_center, n_center);
   result_.window_s = t;
   result_.window_closed = reached_end;
 }

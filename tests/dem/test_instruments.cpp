@@ -189,6 +189,45 @@ TEST(MarkerLayer, VelocitiesAndMassFlowIndexOfAKnownMotion) {
   EXPECT_TRUE(layer.result().window_closed);
   EXPECT_NEAR(layer.result().window_s, 2.0, 0.11);
   EXPECT_NEAR(layer.result().mfi(), 0.2, 1e-7);
+  // One centre marker: its class has no spread, so the MFI has no standard error.
+  EXPECT_NEAR(layer.result().v_wall_sd_m_s, 0.0, 1e-9);
+  EXPECT_TRUE(std::isnan(layer.result().v_center_sd_m_s));
+  EXPECT_TRUE(std::isnan(layer.result().mfi_standard_error()));
+}
+
+TEST(MarkerLayer, StandardErrorOfTheIndexFromTheMarkersSpread) {
+  // Three wall markers at 0.010, 0.012 and 0.014 m/s, two centre ones at 0.050 and 0.060 (no
+  // gravity, paths apart): the classes' sample sd are 0.002 and 0.005 sqrt(2) m/s, and
+  // se = MFI sqrt((0.002^2 / 3) / 0.012^2 + (0.00707^2 / 2) / 0.055^2) = 0.0288822 at MFI 0.218182.
+  SimulationSettings settings = small_box_settings(1e-4, 0.3);
+  settings.gravity_m_s2 = Vec3::Zero();
+  Simulation sim(settings);
+  const int m = sim.add_material({"bean", 1200.0, 5e7, 0.25});
+  sim.set_interaction(m, m, {0.5, 0.3, 0.0});
+  const int shape = sim.add_shape(make_sphere_shape(0.008, 1200.0, m));
+  const std::vector<Vec3> at{
+      {0.070, 0.0, 0.2}, {0.0, -0.070, 0.2}, {-0.070, 0.0, 0.2}, {0.0, 0.005, 0.2}, {0.0, -0.005, 0.2}};
+  const std::vector<double> speed{0.010, 0.012, 0.014, 0.050, 0.060};
+  for (std::size_t i = 0; i < at.size(); ++i)
+    sim.add_body(shape, at[i], Quat::Identity(), Vec3(0.0, 0.0, -speed[i]));
+  MarkerLayer::Settings s;
+  s.z_min_m = 0.196;
+  s.z_max_m = 0.204;
+  s.wall_radius_m = 0.075;
+  s.diameter_m = 0.008;
+  s.end_z_m = 0.1;
+  MarkerLayer layer(sim, s);
+  for (int k = 0; k < 5; ++k) {
+    sim.run_steps(100);
+    layer.update(sim);
+  }
+  const MarkerLayer::Result r = layer.result();
+  ASSERT_EQ(r.n_wall, 3u);
+  ASSERT_EQ(r.n_center, 2u);
+  EXPECT_NEAR(r.v_wall_sd_m_s, 0.002, 1e-9);
+  EXPECT_NEAR(r.v_center_sd_m_s, 0.005 * std::sqrt(2.0), 1e-9);
+  EXPECT_NEAR(r.mfi(), 0.012 / 0.055, 1e-7);
+  EXPECT_NEAR(r.mfi_standard_error(), 0.0288822, 1e-6);
 }
 
 }  // namespace

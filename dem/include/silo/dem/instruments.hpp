@@ -7,6 +7,7 @@
 #include "silo/dem/simulation.hpp"
 
 #include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -106,12 +107,21 @@ public:
   };
   struct Result {
     double v_wall_m_s = 0.0, v_center_m_s = 0.0;
+    /// Sample standard deviation of the markers' own mean velocities in each class, in m/s (NaN
+    /// below two markers): how much the few beans of a class disagree.
+    double v_wall_sd_m_s = std::numeric_limits<double>::quiet_NaN();
+    double v_center_sd_m_s = std::numeric_limits<double>::quiet_NaN();
     std::size_t n_wall = 0, n_center = 0;  ///< markers behind each velocity (at the end of the window)
     std::size_t n_tagged = 0;
     double window_s = 0.0;
     bool window_closed = false;  ///< a marker reached end_z (false: the run ended first)
     /// v_wall / v_center; 0 when v_center is not positive.
     double mfi() const { return v_center_m_s > 0.0 ? v_wall_m_s / v_center_m_s : 0.0; }
+    /// Standard error of mfi() from the finite number of markers: the two class means' standard
+    /// errors, sd / sqrt(n), carried through the ratio to first order,
+    /// se = MFI sqrt((sd_w^2 / n_w) / v_w^2 + (sd_c^2 / n_c) / v_c^2). NaN where a class has
+    /// fewer than two markers or a velocity is not positive (the spread is then not known).
+    double mfi_standard_error() const;
   };
 
   /// Tags the markers now. Throws std::invalid_argument for an empty band or a non-positive size.
