@@ -27,7 +27,7 @@ gtest_discover_tests(test_reference_silo DISCOVERY_TIMEOUT 60 PROPERTIES LABELS 
 # `silo validate --quick`: the twelve conditions' quick validation set (200-bean charges, two seeds
 # each, about 2-3 min on 2 cores), label `validate`.
 add_executable(test_validate test_validate.cpp)
-target_link_libraries(test_validate PRIVATE GTest::gtest_main silo_warnings)
+target_link_libraries(test_validate PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json silo_warnings)
 target_compile_definitions(test_validate PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:silo>" SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(test_validate silo)
 gtest_discover_tests(test_validate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validate TIMEOUT 1200

@@ -5,6 +5,8 @@
 
 #include <fcntl.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cmath>
 #include <csignal>
 #include <map>
@@ -141,6 +143,32 @@ void table_adds_up(const fs::path& out) {
   }
 }
 
+/// mfi.csv carries each run's marker layer as its summary.json has it, the index's standard error
+/// included: the first-order error of v_wall / v_center from the classes' spread, and none where a
+/// class had fewer than two markers.
+void mfi_table_is_the_runs_marker_layers(const fs::path& out) {
+  const auto rows = read_table(out / "mfi.csv");
+  ASSERT_EQ(rows.size(), 24u);
+  for (const auto& r : rows) {
+    const fs::path run = out / "runs" / ("soy" + r.at("moisture_pct") + "_d" + r.at("orifice_mm")) /
+                         ("seed" + r.at("seed_1")) / "dem" / "summary.json";
+    const auto s = nlohmann::json::parse(read(run));
+    const double n_w = s.at("mfi_n_wall").get<double>(), n_c = s.at("mfi_n_center").get<double>();
+    EXPECT_EQ(number(r.at("markers_wall_count")), n_w) << run;
+    EXPECT_EQ(number(r.at("markers_center_count")), n_c) << run;
+    const double v_w = s.at("mfi_v_wall_m_s").get<double>(), v_c = s.at("mfi_v_center_m_s").get<double>();
+    if (n_w < 2 || n_c < 2 || !(v_w > 0.0) || !(v_c > 0.0)) {
+      EXPECT_EQ(r.at("mfi_standard_error_1"), "") << run;
+      EXPECT_TRUE(s.at("mfi_standard_error").is_null()) << run;
+      continue;
+    }
+    const double w = s.at("mfi_v_wall_sd_m_s").get<double>() / v_w;
+    const double c = s.at("mfi_v_center_sd_m_s").get<double>() / v_c;
+    const double se = v_w / v_c * std::sqrt(w * w / n_w + c * c / n_c);
+    EXPECT_NEAR(number(r.at("mfi_standard_error_1")), se, 1e-12 + 1e-9 * se) << run;
+  }
+}
+
 /// predictions.csv has the study's columns and says what the table says; the page has its figures.
 void predictions_and_page(const fs::path& out) {
   std::vector<std::string> header;
@@ -181,6 +209,7 @@ TEST_F(SiloCli, ValidateQuickRunsTheSetAndItsFilesAgree) {
   ASSERT_EQ(quick.exit_code, 0) << quick.output;
   every_condition_ran(out, quick);
   table_adds_up(out);
+  mfi_table_is_the_runs_marker_layers(out);
   predictions_and_page(out);
 
   // --resume keeps the finished runs and writes the same table.
