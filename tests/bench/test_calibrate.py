@@ -305,6 +305,43 @@ class FitOnCampaigns(unittest.TestCase):
         self.assertNotEqual(rc, 0)
         self.assertIn("is a 60 % deck, not 12 %", out)
 
+    def test_a_validation_campaigns_folder_is_read_for_its_conditions_of_the_moisture(self):
+        # The validation campaign runs every moisture in one folder: its 12 % conditions are a grid
+        # point of the 12 % fit, and the others (here 60 %, one of them unfinished and another
+        # jammed) are not read, whatever they hold.
+        measured = write_measured(self.dir)
+        pure = self.point(0.1)
+        mixed = write_campaign(os.path.join(self.dir, "validation"), 0.1)
+        for d in W0:
+            src = os.path.join(mixed, "runs", f"soy12_d{d}")
+            dst = os.path.join(mixed, "runs", f"soy60_d{d}")
+            shutil.copytree(src, dst)
+            with open(os.path.join(dst, "seed1", "manifest.json")) as f:
+                m = json.load(f)
+            m["parameters"]["Bean"]["Moisture content"] = "60"
+            m["parameters"]["Particle-particle"]["Friction"] = "0.3"
+            with open(os.path.join(dst, "seed1", "manifest.json"), "w") as f:
+                json.dump(m, f)
+        os.remove(os.path.join(mixed, "runs", "soy60_d50", "seed1", "dem", "summary.json"))
+        with open(os.path.join(mixed, "runs", "soy60_d40", "seed1", "dem", "summary.json"), "w") as f:
+            json.dump({"flow_rate_kg_s": 0.0, "jammed": True, "emptied": False, "remaining_count": 100,
+                       "remaining_mass_kg": 1.0, "charged_mass_kg": 7.0, "stopped_with_residue": False}, f)
+        low = self.point(0.0)
+        rc, fit_pure, out = calibrate("--measured", measured, low, pure)
+        self.assertEqual(rc, 0, out)
+        rc, fit_mixed, out = calibrate("--measured", measured, low, mixed)
+        self.assertEqual(rc, 0, out)
+        self.assertIn("the conditions of other moistures (soy60_d40, soy60_d50, soy60_d60) are not read", out)
+        self.assertEqual(fit_mixed["friction"], fit_pure["friction"])
+        # A folder of none of the moisture's conditions is refused, by name.
+        only_60 = os.path.join(self.dir, "only60")
+        shutil.copytree(mixed, only_60)
+        for d in W0:
+            shutil.rmtree(os.path.join(only_60, "runs", f"soy12_d{d}"))
+        rc, fit, out = calibrate("--measured", measured, low, only_60)
+        self.assertNotEqual(rc, 0)
+        self.assertIn("has no condition of 12 % (soy12_d<orifice mm>)", out)
+
     def test_more_seeds_where_the_jam_decides_and_a_record_that_keeps_only_its_log(self):
         # --seeds 1 --seeds-for soy12_d40=3, the 60 % grid point's layout, once as a validate folder
         # and once as a campaign's record (no manifest: the seeds come from its campaign.log).
