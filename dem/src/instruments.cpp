@@ -166,10 +166,11 @@ MarkerLayer::MarkerLayer(const Simulation& sim, const Settings& settings) : sett
 }
 
 double MarkerLayer::Result::mfi_standard_error() const {
-  if (n_wall < 2 || n_center < 2 || !(v_wall_m_s > 0.0) || !(v_center_m_s > 0.0))
-    return std::numeric_limits<double>::quiet_NaN();
-  const double w = v_wall_sd_m_s / v_wall_m_s, c = v_center_sd_m_s / v_center_m_s;
-  return mfi() * std::sqrt(w * w / static_cast<double>(n_wall) + c * c / static_cast<double>(n_center));
+  if (n_wall < 2 || n_center < 2 || !(v_center_m_s > 0.0)) return std::numeric_limits<double>::quiet_NaN();
+  const double index = mfi();
+  return std::sqrt(v_wall_sd_m_s * v_wall_sd_m_s / static_cast<double>(n_wall) +
+                   index * index * v_center_sd_m_s * v_center_sd_m_s / static_cast<double>(n_center)) /
+         v_center_m_s;
 }
 
 void MarkerLayer::update(const Simulation& sim) {

@@ -145,10 +145,11 @@ void table_adds_up(const fs::path& out) {
 
 /// mfi.csv carries each run's marker layer as its summary.json has it, the index's standard error
 /// included: the first-order error of v_wall / v_center from the classes' spread, and none where a
-/// class had fewer than two markers.
+/// class had fewer than two markers or the centre did not descend.
 void mfi_table_is_the_runs_marker_layers(const fs::path& out) {
   const auto rows = read_table(out / "mfi.csv");
   ASSERT_EQ(rows.size(), 24u);
+  std::size_t with_error = 0;
   for (const auto& r : rows) {
     const fs::path run = out / "runs" / ("soy" + r.at("moisture_pct") + "_d" + r.at("orifice_mm")) /
                          ("seed" + r.at("seed_1")) / "dem" / "summary.json";
@@ -157,16 +158,20 @@ void mfi_table_is_the_runs_marker_layers(const fs::path& out) {
     EXPECT_EQ(number(r.at("markers_wall_count")), n_w) << run;
     EXPECT_EQ(number(r.at("markers_center_count")), n_c) << run;
     const double v_w = s.at("mfi_v_wall_m_s").get<double>(), v_c = s.at("mfi_v_center_m_s").get<double>();
-    if (n_w < 2 || n_c < 2 || !(v_w > 0.0) || !(v_c > 0.0)) {
+    if (n_w < 2 || n_c < 2 || !(v_c > 0.0)) {
       EXPECT_EQ(r.at("mfi_standard_error_1"), "") << run;
       EXPECT_TRUE(s.at("mfi_standard_error").is_null()) << run;
       continue;
     }
-    const double w = s.at("mfi_v_wall_sd_m_s").get<double>() / v_w;
-    const double c = s.at("mfi_v_center_sd_m_s").get<double>() / v_c;
-    const double se = v_w / v_c * std::sqrt(w * w / n_w + c * c / n_c);
+    // (written as the ratio's relative errors: the same first-order error, another form)
+    const double w = s.at("mfi_v_wall_sd_m_s").get<double>(),
+                 c = s.at("mfi_v_center_sd_m_s").get<double>() / v_c;
+    const double se = std::sqrt(w * w / n_w / (v_c * v_c) + (v_w / v_c) * (v_w / v_c) * c * c / n_c);
     EXPECT_NEAR(number(r.at("mfi_standard_error_1")), se, 1e-12 + 1e-9 * se) << run;
+    ++with_error;
   }
+  // (the quick set's classes hold 2-6 centre markers: most rows have an error to check)
+  EXPECT_GT(with_error, 0u);
 }
 
 /// predictions.csv has the study's columns and says what the table says; the page has its figures.

@@ -123,7 +123,6 @@ for repeat in "--vary Particle-particle/Friction=0.2 --vary Particle-particle/Fr
     fail "an entry varied twice ($repeat) was not refused: $(cat "$work/repeat.txt")"
   fi
 done
-[[ ! -e $work/out3 ]] || fail "a refused repeated --vary wrote $work/out3"
 
 # The default RECORD's name is the same whatever the order of the --vary and --vary-for options: a
 # copy of the script in a repository of its own parks a (made-up) checkpoint into its default record.

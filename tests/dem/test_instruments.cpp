@@ -228,6 +228,18 @@ TEST(MarkerLayer, StandardErrorOfTheIndexFromTheMarkersSpread) {
   EXPECT_NEAR(r.v_center_sd_m_s, 0.005 * std::sqrt(2.0), 1e-9);
   EXPECT_NEAR(r.mfi(), 0.012 / 0.055, 1e-7);
   EXPECT_NEAR(r.mfi_standard_error(), 0.0288822, 1e-6);
+  // A wall class at rest on average (funnel flow's stagnant zone) still has an error: its spread
+  // over the centre's speed, sqrt(0.001^2 / 4) / 0.05 = 0.01; a centre at rest has none.
+  MarkerLayer::Result stagnant;
+  stagnant.v_wall_m_s = 0.0;
+  stagnant.v_wall_sd_m_s = 0.001;
+  stagnant.n_wall = 4;
+  stagnant.v_center_m_s = 0.05;
+  stagnant.v_center_sd_m_s = 0.01;
+  stagnant.n_center = 3;
+  EXPECT_NEAR(stagnant.mfi_standard_error(), 0.01, 1e-12);
+  stagnant.v_center_m_s = 0.0;
+  EXPECT_TRUE(std::isnan(stagnant.mfi_standard_error()));
 }
 
 }  // namespace

@@ -118,9 +118,9 @@ public:
     /// v_wall / v_center; 0 when v_center is not positive.
     double mfi() const { return v_center_m_s > 0.0 ? v_wall_m_s / v_center_m_s : 0.0; }
     /// Standard error of mfi() from the finite number of markers: the two class means' standard
-    /// errors, sd / sqrt(n), carried through the ratio to first order,
-    /// se = MFI sqrt((sd_w^2 / n_w) / v_w^2 + (sd_c^2 / n_c) / v_c^2). NaN where a class has
-    /// fewer than two markers or a velocity is not positive (the spread is then not known).
+    /// errors, sd / sqrt(n), carried through the ratio v_w / v_c to first order,
+    /// se = sqrt(sd_w^2 / n_w + MFI^2 sd_c^2 / n_c) / v_c (defined for a wall class at rest too).
+    /// NaN where a class has fewer than two markers (no spread to read) or v_c is not positive.
     double mfi_standard_error() const;
   };
 
