@@ -145,29 +145,46 @@ TEST(BedSurface, MeanOfTheHighestBodyPerCell) {
   EXPECT_THROW(bed_surface_height_m(sim, 0.0), std::invalid_argument);
 }
 
-TEST(MarkerLayer, VelocitiesAndMassFlowIndexOfAKnownMotion) {
-  // No gravity, no contacts: spheres drift down at set speeds, faster at the axis than at the wall.
-  SimulationSettings settings = small_box_settings(1e-4, 0.3);
-  settings.gravity_m_s2 = Vec3::Zero();
-  Simulation sim(settings);
+/// No gravity, no contacts: 8 mm spheres that drift straight down at set speeds (m/s).
+void add_drifting_spheres(Simulation& sim, const std::vector<Vec3>& at, const std::vector<double>& speed) {
   const int m = sim.add_material({"bean", 1200.0, 5e7, 0.25});
   sim.set_interaction(m, m, {0.5, 0.3, 0.0});
   const int shape = sim.add_shape(make_sphere_shape(0.008, 1200.0, m));
-  const double R = 0.075, d = 0.008;
-  // At the wall (r = 0.070), at the axis (r = 0.003), in between (r = 0.04: in neither class), and
-  // one outside the band (away from the others' paths: no collisions).
-  const std::vector<Vec3> at{{0.070, 0.0, 0.2}, {0.0, -0.070, 0.2}, {0.003, 0.0, 0.2},
-                             {0.04, 0.0, 0.2},  {0.0, 0.04, 0.2},   {-0.05, -0.05, 0.25}};
-  const std::vector<double> speed{0.01, 0.01, 0.05, 0.03, 0.03, 0.2};
   for (std::size_t i = 0; i < at.size(); ++i)
     sim.add_body(shape, at[i], Quat::Identity(), Vec3(0.0, 0.0, -speed[i]));
+}
+
+SimulationSettings without_gravity() {
+  SimulationSettings settings = small_box_settings(1e-4, 0.3);
+  settings.gravity_m_s2 = Vec3::Zero();
+  return settings;
+}
+
+/// A layer one 8 mm bean thick at z = 0.2 m in a barrel of radius 75 mm; its window ends at 0.1 m.
+MarkerLayer::Settings layer_at_0_2_m() {
   MarkerLayer::Settings s;
   s.z_min_m = 0.196;
   s.z_max_m = 0.204;
-  s.wall_radius_m = R;
-  s.diameter_m = d;
+  s.wall_radius_m = 0.075;
+  s.diameter_m = 0.008;
   s.end_z_m = 0.1;
-  MarkerLayer layer(sim, s);
+  return s;
+}
+
+TEST(MarkerLayer, VelocitiesAndMassFlowIndexOfAKnownMotion) {
+  // Faster at the axis than at the wall.
+  Simulation sim(without_gravity());
+  // At the wall (r = 0.070), at the axis (r = 0.003), in between (r = 0.04: in neither class), and
+  // one outside the band (away from the others' paths: no collisions).
+  add_drifting_spheres(sim,
+                       {{0.070, 0.0, 0.2},
+                        {0.0, -0.070, 0.2},
+                        {0.003, 0.0, 0.2},
+                        {0.04, 0.0, 0.2},
+                        {0.0, 0.04, 0.2},
+                        {-0.05, -0.05, 0.25}},
+                       {0.01, 0.01, 0.05, 0.03, 0.03, 0.2});
+  MarkerLayer layer(sim, layer_at_0_2_m());
   EXPECT_EQ(layer.result().n_tagged, 5u);
   for (int k = 0; k < 10; ++k) {
     sim.run_steps(100);
@@ -199,24 +216,11 @@ TEST(MarkerLayer, StandardErrorOfTheIndexFromTheMarkersSpread) {
   // Three wall markers at 0.010, 0.012 and 0.014 m/s, two centre ones at 0.050 and 0.060 (no
   // gravity, paths apart): the classes' sample sd are 0.002 and 0.005 sqrt(2) m/s, and
   // se = MFI sqrt((0.002^2 / 3) / 0.012^2 + (0.00707^2 / 2) / 0.055^2) = 0.0288822 at MFI 0.218182.
-  SimulationSettings settings = small_box_settings(1e-4, 0.3);
-  settings.gravity_m_s2 = Vec3::Zero();
-  Simulation sim(settings);
-  const int m = sim.add_material({"bean", 1200.0, 5e7, 0.25});
-  sim.set_interaction(m, m, {0.5, 0.3, 0.0});
-  const int shape = sim.add_shape(make_sphere_shape(0.008, 1200.0, m));
-  const std::vector<Vec3> at{
-      {0.070, 0.0, 0.2}, {0.0, -0.070, 0.2}, {-0.070, 0.0, 0.2}, {0.0, 0.005, 0.2}, {0.0, -0.005, 0.2}};
-  const std::vector<double> speed{0.010, 0.012, 0.014, 0.050, 0.060};
-  for (std::size_t i = 0; i < at.size(); ++i)
-    sim.add_body(shape, at[i], Quat::Identity(), Vec3(0.0, 0.0, -speed[i]));
-  MarkerLayer::Settings s;
-  s.z_min_m = 0.196;
-  s.z_max_m = 0.204;
-  s.wall_radius_m = 0.075;
-  s.diameter_m = 0.008;
-  s.end_z_m = 0.1;
-  MarkerLayer layer(sim, s);
+  Simulation sim(without_gravity());
+  add_drifting_spheres(
+      sim, {{0.070, 0.0, 0.2}, {0.0, -0.070, 0.2}, {-0.070, 0.0, 0.2}, {0.0, 0.005, 0.2}, {0.0, -0.005, 0.2}},
+      {0.010, 0.012, 0.014, 0.050, 0.060});
+  MarkerLayer layer(sim, layer_at_0_2_m());
   for (int k = 0; k < 5; ++k) {
     sim.run_steps(100);
     layer.update(sim);
