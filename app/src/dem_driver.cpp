@@ -815,7 +815,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   summary["mfi_v_center_m_s"] = marker.v_center_m_s;
   summary["mfi_n_wall"] = marker.n_wall;
   summary["mfi_n_center"] = marker.n_center;
-  // (NaN, written as null, below two markers in a class)
+  // (NaN, written as null, below two markers in a class; the error also where v_center is not positive)
   summary["mfi_v_wall_sd_m_s"] = marker.v_wall_sd_m_s;
   summary["mfi_v_center_sd_m_s"] = marker.v_center_sd_m_s;
   summary["mfi_standard_error"] = marker.mfi_standard_error();

@@ -463,7 +463,7 @@ void write_outputs(const ValidateOptions& o, const std::vector<Condition>& condi
   write_atomically(dir / "mfi.csv", [&](std::ostream& f) {
     f << "# silo validate: the marker layer of every run (MFI = v_wall / v_center, beans tracked in each "
          "class; mfi_standard_error_1 from the spread of the markers' velocities, empty below two "
-         "markers in a class)\n"
+         "markers in a class or where the centre did not descend)\n"
       << "moisture_pct,orifice_mm,seed_1,mfi_1,v_wall_m_s,v_center_m_s,markers_wall_count,markers_center_"
          "count,"
          "charge_kg,mfi_standard_error_1\n";
