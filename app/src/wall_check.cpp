@@ -153,7 +153,7 @@ void require_recorded_sensors_here(const fs::path& dem_dir,
     if (area[k] <= 0.0) continue;
     const geometry::WallSensor& sensor = sensors[k];
     const double recorded = arc_area[k] / area[k];
-    const double here = geometry::meridional_position_m(geometry, sensor.region, sensor.z_center_m);
+    const double here = geometry::sensor_centre_position_m(geometry, sensor);
     if (std::abs(recorded - here) > 0.25 * sensor.side_m)
       throw coupling::DemOutputError(
           file, 0,
@@ -180,7 +180,7 @@ std::vector<SensorMean> sensor_means(const coupling::NumericTable& sensors,
         ++n;
       }
     // A patch over the transition ring (sensor B) is on neither region alone.
-    const double s_centre = geometry::meridional_position_m(geometry, s.region, s.z_center_m);
+    const double s_centre = geometry::sensor_centre_position_m(geometry, s);
     const double s_transition = geometry.hopper_slant_length_m();
     const bool over_transition = std::abs(s_centre - s_transition) < 0.5 * s.side_m;
     const char* region = s.region == geometry::WallRegion::barrel ? "barrel" : "hopper";
@@ -367,7 +367,7 @@ int run_wall_check(const CaseParameters& params, const WallCheckOptions& options
   coupling::WallZone peak_zone;
   for (const geometry::WallSensor& sensor : geometry::default_sensors(geometry))
     if (sensor.name == means[peak].name) {
-      const double s_centre = geometry::meridional_position_m(geometry, sensor.region, sensor.z_center_m);
+      const double s_centre = geometry::sensor_centre_position_m(geometry, sensor);
       peak_zone = {"sensor " + sensor.name, s_centre - 0.5 * sensor.side_m, s_centre + 0.5 * sensor.side_m};
     }
 

@@ -195,6 +195,10 @@ std::vector<WallSensor> default_sensors(const SiloGeometry& g) {
   };
 }
 
+double sensor_centre_position_m(const SiloGeometry& g, const WallSensor& sensor) {
+  return meridional_position_m(g, sensor.region, sensor.z_center_m);
+}
+
 bool sensor_contains(const SiloGeometry& g, const WallSensor& sensor, const Eigen::Vector3d& point) {
   // Tolerance so that a point computed exactly on a patch edge is not lost to rounding.
   constexpr double edge_tolerance_m = 1e-12;
@@ -202,7 +206,7 @@ bool sensor_contains(const SiloGeometry& g, const WallSensor& sensor, const Eige
   const WallLocation location = locate_on_wall(g, point);
 
   const double s_point = meridional_position_m(g, location.region, location.z_m);
-  const double s_center = meridional_position_m(g, sensor.region, sensor.z_center_m);
+  const double s_center = sensor_centre_position_m(g, sensor);
   if (std::abs(s_point - s_center) > half_side + edge_tolerance_m) return false;
 
   const double r_point = g.inner_radius_at(location.z_m);

@@ -318,7 +318,7 @@ TEST(WallAssessment, AZoneIsRatedOverItsOwnPointsOnly) {
   silo::coupling::WallZone zone;
   for (const silo::geometry::WallSensor& sensor : silo::geometry::default_sensors(g))
     if (sensor.name == "C") {
-      const double s = silo::geometry::meridional_position_m(g, sensor.region, sensor.z_center_m);
+      const double s = silo::geometry::sensor_centre_position_m(g, sensor);
       zone = {"sensor C", s - 0.5 * sensor.side_m, s + 0.5 * sensor.side_m};
     }
   const silo::coupling::CaseAssessment a =

@@ -225,12 +225,15 @@ TEST(Sensors, DefaultsSitWhereDocumented) {
     EXPECT_DOUBLE_EQ(sensors[i].side_m, 0.038);
   }
   // B is centred on the transition ring in meridional arc length (its edges: ContainsAtThePatchEdges).
-  const double s_b = silo::geometry::meridional_position_m(g, WallRegion::barrel, sensors[1].z_center_m);
+  const double s_b = silo::geometry::sensor_centre_position_m(g, sensors[1]);
   EXPECT_NEAR(s_b, g.hopper_slant_length_m(), 1e-15);
-  // A's patch lies on the cone.
-  const double s_a = silo::geometry::meridional_position_m(g, WallRegion::hopper, sensors[0].z_center_m);
+  // A's patch lies on the cone, its centre half-way up the cone's slant (z = h_h / 2).
+  const double s_a = silo::geometry::sensor_centre_position_m(g, sensors[0]);
+  EXPECT_NEAR(s_a, 0.5 * g.hopper_slant_length_m(), 1e-15);
   EXPECT_GT(s_a - 0.019, 0.0);
   EXPECT_LT(s_a + 0.019, g.hopper_slant_length_m());
+  // C is 0.100 m of wall above the transition: on the barrel, arc length and height advance alike.
+  EXPECT_NEAR(silo::geometry::sensor_centre_position_m(g, sensors[2]) - s_b, 0.100, 1e-15);
 }
 
 TEST(Sensors, ShortBarrelClipsTheUpperSensors) {

@@ -124,6 +124,11 @@ struct WallSensor {
 /// is lower than one patch side or the geometry is invalid.
 std::vector<WallSensor> default_sensors(const SiloGeometry& geometry);
 
+/// Meridional arc length from the orifice ring to the centre of a sensor's patch
+/// (meridional_position_m at the patch centre): the coordinate in which a patch's extent, +-side/2,
+/// is measured, also where it bends over the transition.
+double sensor_centre_position_m(const SiloGeometry& geometry, const WallSensor& sensor);
+
 /// Whether the sensor's patch covers a wall point: within +-side/2 of the patch centre in meridional
 /// arc length (along the wall, so a patch may bend over the transition or lie on the cone) and within
 /// +-side/2 in circumferential arc length at the point's local radius. The point is first projected
