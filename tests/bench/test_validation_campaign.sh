@@ -86,6 +86,10 @@ grep -q 'every run (seeds 1-1) of 12 % of soy12_d60 has finished' "$work/tiny2.t
 grep -q 'soy12_d60/seed1 finished: removed' "$work/tiny2.txt" || fail "no archive removed: $(tail -8 "$work/tiny2.txt")"
 [[ -z $(ls "$work/record_tiny/parked" 2> /dev/null) ]] || fail "archives of finished runs left: $(ls "$work/record_tiny/parked")"
 [[ -f $work/record_tiny/runs/soy12_d60/seed1/dem/summary.json ]] || fail "the finished run is not in RECORD"
+# The finished set's tables and report are the record's too, as silo validate wrote them.
+for f in validation.csv runs.csv mfi.csv mass_profiles.csv predictions.csv report/index.html; do
+  cmp -s "$work/tiny2/$f" "$work/record_tiny/$f" || fail "RECORD has not the finished set's $f"
+done
 [[ $(ls "$work/tiny2/cases") == soy12_d60.prm && $(ls "$work/record_tiny/runs") == soy12_d60 ]] ||
   fail "--conditions soy12_d60 ran more: cases $(ls "$work/tiny2/cases"), runs $(ls "$work/record_tiny/runs")"
 
