@@ -108,11 +108,12 @@ fi
 
 # --park-only packs without a sitting; --park-only with --no-park is refused.
 rm -rf "$work/record/parked"
+sittings() { grep -c '^# .* sitting of' "$work/out2/campaign.log"; }
+before=$(sittings)
 "$campaign" --commit HEAD --out "$work/out2" --record "$work/record" --park-only > "$work/park.txt" 2>&1 ||
   fail "--park-only exited $?: $(cat "$work/park.txt")"
 [[ -f $work/record/parked/soy12_d50_seed1.tar.xz ]] || fail "--park-only did not park: $(cat "$work/park.txt")"
-[[ ! -f $work/out2/campaign.log || $(grep -c '^# .* sitting of' "$work/out2/campaign.log") -eq 1 ]] ||
-  fail "--park-only started a sitting"
+[[ $(sittings) -eq $before ]] || fail "--park-only started a sitting: $before sittings in OUT's log before, $(sittings) after"
 if "$campaign" --commit HEAD --out "$work/out2" --park-only --no-park > /dev/null 2>&1; then
   fail "--park-only --no-park was accepted"
 fi
