@@ -24,6 +24,7 @@ mkdir -p "$SILO_CAMPAIGN_CACHE/$short/bin"
 ln -s "$build/bin/silo" "$SILO_CAMPAIGN_CACHE/$short/bin/silo"
 campaign=$src/bench/validation-campaign
 simulated() { grep -o 't = [0-9.]* s simulated' "$1" | tail -1 | grep -o '[0-9.]*'; }
+sittings() { grep -c '^# .* sitting of at most ' "$1"; }  # the sittings a campaign.log holds
 
 # Sitting 1: stopped at its budget, its two runs parked.
 "$campaign" --commit HEAD --out "$work/out1" --record "$work/record" --moisture 12 --jobs 2 --hours 0.005 \
@@ -62,7 +63,7 @@ grep -q '2 continued from their checkpoints' "$work/sitting2.txt" ||
 t2=$(simulated "$work/out2/runs/soy12_d40/seed1.log")
 awk -v a="$t1" -v b="$t2" 'BEGIN { exit !(b > a) }' || fail "soy12_d40 did not get further: t = $t1 s, then $t2 s"
 # The record's log keeps both sittings: the fresh OUT's log began from it, not from nothing.
-[[ $(grep -c ' sitting of at most ' "$work/record/campaign.log") -eq 2 ]] ||
+[[ $(sittings "$work/record/campaign.log") -eq 2 ]] ||
   fail "the record's campaign.log does not hold both sittings: $(grep ' sitting of at most ' "$work/record/campaign.log")"
 
 # A parked run that finishes in the next sitting: its archive is removed and its files are kept in
@@ -108,12 +109,12 @@ fi
 
 # --park-only packs without a sitting; --park-only with --no-park is refused.
 rm -rf "$work/record/parked"
-sittings() { grep -c '^# .* sitting of' "$work/out2/campaign.log"; }
-before=$(sittings)
+before=$(sittings "$work/out2/campaign.log")
 "$campaign" --commit HEAD --out "$work/out2" --record "$work/record" --park-only > "$work/park.txt" 2>&1 ||
   fail "--park-only exited $?: $(cat "$work/park.txt")"
 [[ -f $work/record/parked/soy12_d50_seed1.tar.xz ]] || fail "--park-only did not park: $(cat "$work/park.txt")"
-[[ $(sittings) -eq $before ]] || fail "--park-only started a sitting: $before sittings in OUT's log before, $(sittings) after"
+after=$(sittings "$work/out2/campaign.log")
+[[ $after -eq $before ]] || fail "--park-only started a sitting: $before sittings in OUT's log before, $after after"
 if "$campaign" --commit HEAD --out "$work/out2" --park-only --no-park > /dev/null 2>&1; then
   fail "--park-only --no-park was accepted"
 fi
