@@ -64,7 +64,7 @@ t2=$(simulated "$work/out2/runs/soy12_d40/seed1.log")
 awk -v a="$t1" -v b="$t2" 'BEGIN { exit !(b > a) }' || fail "soy12_d40 did not get further: t = $t1 s, then $t2 s"
 # The record's log keeps both sittings: the fresh OUT's log began from it, not from nothing.
 [[ $(sittings "$work/record/campaign.log") -eq 2 ]] ||
-  fail "the record's campaign.log does not hold both sittings: $(grep ' sitting of at most ' "$work/record/campaign.log")"
+  fail "the record's campaign.log does not hold both sittings: $(grep '^# .* sitting of at most ' "$work/record/campaign.log")"
 
 # A parked run that finishes in the next sitting: its archive is removed and its files are kept in
 # RECORD; --conditions runs only the named condition (only its deck in OUT/cases). The first sitting
