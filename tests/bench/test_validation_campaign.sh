@@ -24,7 +24,8 @@ mkdir -p "$SILO_CAMPAIGN_CACHE/$short/bin"
 ln -s "$build/bin/silo" "$SILO_CAMPAIGN_CACHE/$short/bin/silo"
 campaign=$src/bench/validation-campaign
 simulated() { grep -o 't = [0-9.]* s simulated' "$1" | tail -1 | grep -o '[0-9.]*'; }
-sittings() { grep -c '^# .* sitting of at most ' "$1"; }  # the sittings a campaign.log holds
+sitting_line='^# .* sitting of at most '  # the header line of each sitting in a campaign.log
+sittings() { grep -c "$sitting_line" "$1"; }
 
 # Sitting 1: stopped at its budget, its two runs parked.
 "$campaign" --commit HEAD --out "$work/out1" --record "$work/record" --moisture 12 --jobs 2 --hours 0.005 \
@@ -64,7 +65,7 @@ t2=$(simulated "$work/out2/runs/soy12_d40/seed1.log")
 awk -v a="$t1" -v b="$t2" 'BEGIN { exit !(b > a) }' || fail "soy12_d40 did not get further: t = $t1 s, then $t2 s"
 # The record's log keeps both sittings: the fresh OUT's log began from it, not from nothing.
 [[ $(sittings "$work/record/campaign.log") -eq 2 ]] ||
-  fail "the record's campaign.log does not hold both sittings: $(grep '^# .* sitting of at most ' "$work/record/campaign.log")"
+  fail "the record's campaign.log does not hold both sittings: $(grep "$sitting_line" "$work/record/campaign.log")"
 
 # A parked run that finishes in the next sitting: its archive is removed and its files are kept in
 # RECORD; --conditions runs only the named condition (only its deck in OUT/cases). The first sitting
