@@ -6,7 +6,7 @@ project(silo VERSION 0.1.0 DESCRIPTION "Coupled DEM-FEM silo wall stress analysi
 # ---------------------------------------------------------------------------------------------
 option(SILO_WERROR "Treat compiler warnings as errors (on in CI)" OFF)
 option(SILO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(SILO_DEM_ONLY "Build only the deal.II-free parts (dem/, meshes/ and their tests)" OFF)
+option(SILO_DEM_ONLY "Build only the deal.II-free parts (dem/, meshes/, diagnosis/ and their tests)" OFF)
 option(SILO_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(SILO_BUILD_BENCH "Build the benchmarks in bench/" ON)
 
@@ -53,6 +53,7 @@ endif()
 # ---------------------------------------------------------------------------------------------
 add_subdirectory(dem)      # silo_dem: particles, contacts, walls, integration (Eigen, OpenMP)
 add_subdirectory(meshes)   # silo_geometry: the one silo geometry description and its wall mesh
+add_subdirectory(diagnosis)  # silo_diagnosis: recordings, instrument models, mismatches
 if(NOT SILO_DEM_ONLY)
   add_subdirectory(fem)    # silo_fem: the shell model of the wall (deal.II)
   add_subdirectory(coupling)  # silo_coupling: DEM wall loads onto the shell, load cases, verdict

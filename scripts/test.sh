@@ -3,7 +3,7 @@
 #   0. every C++ source formatted as .clang-format says (clang-format 14, Debian 12's);
 #   1. the full build with warnings as errors, all GoogleTest suites through ctest;
 #   2. the deal.II-free unit tests again under AddressSanitizer and UndefinedBehaviorSanitizer
-#      (all of dem/ and meshes/ but the bed-scale column test, too slow there).
+#      (all of dem/, meshes/ and diagnosis/ but the bed-scale column test, too slow there).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 cd "$root"

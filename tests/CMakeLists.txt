@@ -2,6 +2,7 @@
 include(GoogleTest)
 add_subdirectory(dem)
 add_subdirectory(meshes)
+add_subdirectory(diagnosis)
 if(NOT SILO_DEM_ONLY)
   add_subdirectory(fem)
   add_subdirectory(coupling)

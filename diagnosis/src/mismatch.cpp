@@ -1,0 +1,332 @@
+#include "silo/diagnosis/mismatch.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <iomanip>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+namespace silo::diagnosis {
+
+namespace {
+
+/// The running maximum of a load cell's profile: a discharge's mass only grows, so its stages are
+/// read off the envelope, not off the noisy samples.
+std::vector<double> envelope(const std::vector<double>& mass_kg) {
+  std::vector<double> e(mass_kg.size());
+  double high = -std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < mass_kg.size(); ++i) e[i] = high = std::max(high, mass_kg[i]);
+  return e;
+}
+
+/// First time the envelope reaches `target`, linear between samples; absent if it never does.
+std::optional<double> time_at(const std::vector<double>& time_s, const std::vector<double>& env,
+                              double target) {
+  for (std::size_t i = 0; i < env.size(); ++i) {
+    if (env[i] < target) continue;
+    if (i == 0 || env[i] == env[i - 1]) return time_s[i];
+    return time_s[i - 1] + (target - env[i - 1]) / (env[i] - env[i - 1]) * (time_s[i] - time_s[i - 1]);
+  }
+  return std::nullopt;
+}
+
+double mean(const std::vector<double>& v) {
+  return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+}
+
+double sample_sd(const std::vector<double>& v) {
+  if (v.size() < 2) return 0.0;
+  const double m = mean(v);
+  double s = 0.0;
+  for (double x : v) s += (x - m) * (x - m);
+  return std::sqrt(s / double(v.size() - 1));
+}
+
+/// A feature of one discharge with the sd of its own measurement noise (0 for a simulation).
+struct Feature {
+  double value = 0.0;
+  double noise_sd = 0.0;
+  bool reported_sd = false;  ///< noise_sd is the repeats' reported sd, not the instrument's noise
+};
+
+using Features = std::map<std::pair<std::string, std::string>, Feature>;  // (channel, window)
+
+std::string window_words(const std::string& window) {
+  if (window == "start-up") return "at start-up";
+  if (window == "steady") return "during steady discharge";
+  if (window == "barrel-empty") return "as the last beans leave the barrel";
+  if (window == "end") return "at the end of the discharge";
+  return "over the discharge";
+}
+
+std::string number(double x, int digits = 3) {
+  std::ostringstream s;
+  s << std::setprecision(digits) << x;
+  return s.str();
+}
+
+/// The features of one discharge over its own windows (`fallback`: the windows to use when it
+/// has no mass profile of its own, e.g. a recording of sensors alone).
+Features features_of(const Observation& o, const std::optional<double>& hopper_fraction,
+                     const std::vector<DischargeWindow>& fallback) {
+  Features f;
+  auto windows = discharge_windows(o, hopper_fraction);
+  const bool own_windows = !windows.empty();
+  if (!own_windows) windows = fallback;
+  const double mass_noise = o.mass_kg.size() >= 3 ? sample_noise_sd(o.mass_kg) : 0.0;
+  for (const auto& w : windows) {
+    if (own_windows && w.name != "whole") {
+      if (const auto rate = flow_rate_over(o, w.begin_s, w.end_s)) {
+        // The slope's standard error under white sample noise: sigma / sqrt(sum (t - t_mean)^2).
+        double t_sum = 0.0, n = 0.0;
+        for (double t : o.time_s)
+          if (t >= w.begin_s && t <= w.end_s) t_sum += t, n += 1.0;
+        const double t_mean = t_sum / n;
+        double sxx = 0.0;
+        for (double t : o.time_s)
+          if (t >= w.begin_s && t <= w.end_s) sxx += (t - t_mean) * (t - t_mean);
+        f[{"flow_rate", w.name}] = {*rate, sxx > 0.0 ? mass_noise / std::sqrt(sxx) : 0.0};
+      }
+    }
+    for (std::size_t k = 0; k < o.sensors.size(); ++k) {
+      std::vector<double> in_window;
+      for (std::size_t i = 0; i < o.pressure_time_s.size(); ++i)
+        if (o.pressure_time_s[i] >= w.begin_s && o.pressure_time_s[i] <= w.end_s)
+          in_window.push_back(o.pressure_Pa[k][i]);
+      if (in_window.empty()) continue;
+      const double noise =
+          in_window.size() >= 3 ? sample_noise_sd(in_window) / std::sqrt(double(in_window.size())) : 0.0;
+      f[{"wall_pressure_" + o.sensors[k], w.name}] = {mean(in_window), noise};
+    }
+  }
+  const int repeats = std::max(1, o.repeats);
+  if (!f.count({"flow_rate", "steady"}) && o.flow_rate_kg_s)
+    f[{"flow_rate", "steady"}] = {*o.flow_rate_kg_s, o.flow_rate_sd_kg_s.value_or(0.0),
+                                  bool(o.flow_rate_sd_kg_s)};
+  if (o.discharge_time_s) {
+    f[{"discharge_time", "whole"}] = {*o.discharge_time_s, o.discharge_time_sd_s.value_or(0.0),
+                                      bool(o.discharge_time_sd_s)};
+  } else if (own_windows) {
+    const auto env = envelope(o.mass_kg);
+    if (const auto t = time_at(o.time_s, env, 0.99 * env.back())) {
+      const auto rate = f.count({"flow_rate", "steady"}) ? f[{"flow_rate", "steady"}].value : 0.0;
+      f[{"discharge_time", "whole"}] = {*t, rate > 0.0 ? mass_noise / rate : 0.0};
+    }
+  }
+  if (o.mfi) f[{"mfi", "whole"}] = {*o.mfi, o.mfi_sd.value_or(0.0), bool(o.mfi_sd)};
+  // A reported sd is the repeats' scatter: the recording's mean carries sd^2 / R of it.
+  for (auto& [key, feature] : f)
+    if (feature.reported_sd) feature.noise_sd /= std::sqrt(double(repeats));
+  return f;
+}
+
+/// Fisher's exact test, one-sided: P(X >= a) (upper) or P(X <= a) for the rig's jammed count X
+/// among its R repeats, given the margins (K jammed among N discharges of rig and simulation).
+double fisher_one_sided(int a, int rig_n, int sim_jammed, int sim_n, bool upper) {
+  const int n_total = rig_n + sim_n, k_total = a + sim_jammed;
+  auto log_choose = [](int n, int k) {
+    return std::lgamma(n + 1.0) - std::lgamma(k + 1.0) - std::lgamma(n - k + 1.0);
+  };
+  double p = 0.0;
+  for (int x = std::max(0, k_total - sim_n); x <= std::min(rig_n, k_total); ++x) {
+    if (upper ? x < a : x > a) continue;
+    p += std::exp(log_choose(k_total, x) + log_choose(n_total - k_total, rig_n - x) -
+                  log_choose(n_total, rig_n));
+  }
+  return std::min(1.0, p);
+}
+
+}  // namespace
+
+double sample_noise_sd(const std::vector<double>& values) {
+  if (values.size() < 3) return 0.0;
+  std::vector<double> d2(values.size() - 2);
+  for (std::size_t i = 0; i + 2 < values.size(); ++i) d2[i] = values[i + 2] - 2.0 * values[i + 1] + values[i];
+  auto median = [](std::vector<double> v) {
+    const auto mid = v.begin() + std::ptrdiff_t(v.size() / 2);
+    std::nth_element(v.begin(), mid, v.end());
+    if (v.size() % 2 == 1) return *mid;
+    return 0.5 * (*mid + *std::max_element(v.begin(), mid));
+  };
+  const double centre = median(d2);
+  for (double& x : d2) x = std::abs(x - centre);
+  return 1.4826 * median(d2) / std::sqrt(6.0);
+}
+
+double normal_quantile_upper(double p) {
+  if (!(p > 0.0 && p < 1.0))
+    return p <= 0.0 ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+  // Bisection on P(Z > z) = erfc(z / sqrt 2) / 2, monotone in z; 200 halvings reach round-off.
+  double lo = -40.0, hi = 40.0;
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (0.5 * std::erfc(mid / std::sqrt(2.0)) > p ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+std::vector<DischargeWindow> discharge_windows(const Observation& o,
+                                               const std::optional<double>& hopper_mass_fraction) {
+  std::vector<DischargeWindow> windows;
+  if (o.mass_kg.size() < 3) return windows;
+  const auto env = envelope(o.mass_kg);
+  const double charge = env.back();
+  if (!(charge > 0.0)) return windows;
+  auto add = [&](const std::string& name, std::optional<double> begin, std::optional<double> end) {
+    if (begin && end && *end > *begin) windows.push_back({name, *begin, *end});
+  };
+  auto at = [&](double fraction) { return time_at(o.time_s, env, fraction * charge); };
+  add("start-up", 0.0, at(0.10));
+  add("steady", at(0.20), at(0.80));
+  if (hopper_mass_fraction) {
+    const double barrel_empty = 1.0 - *hopper_mass_fraction;
+    if (barrel_empty - 0.05 > 0.10 && barrel_empty + 0.05 < 0.95)
+      add("barrel-empty", at(barrel_empty - 0.05), at(barrel_empty + 0.05));
+  }
+  add("end", at(0.95), at(0.995));
+  return windows;
+}
+
+std::optional<double> flow_rate_over(const Observation& o, double begin_s, double end_s) {
+  double n = 0.0, st = 0.0, sm = 0.0;
+  for (std::size_t i = 0; i < o.time_s.size(); ++i)
+    if (o.time_s[i] >= begin_s && o.time_s[i] <= end_s) n += 1.0, st += o.time_s[i], sm += o.mass_kg[i];
+  if (n < 3.0) return std::nullopt;
+  const double t_mean = st / n, m_mean = sm / n;
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t i = 0; i < o.time_s.size(); ++i)
+    if (o.time_s[i] >= begin_s && o.time_s[i] <= end_s) {
+      sxy += (o.time_s[i] - t_mean) * (o.mass_kg[i] - m_mean);
+      sxx += (o.time_s[i] - t_mean) * (o.time_s[i] - t_mean);
+    }
+  if (sxx <= 0.0) return std::nullopt;
+  return sxy / sxx;
+}
+
+std::vector<Mismatch> locate_mismatches(const Observation& measured,
+                                        const std::vector<Observation>& simulated,
+                                        const LocateOptions& options) {
+  std::vector<Mismatch> out;
+  if (simulated.empty()) return out;
+  const int repeats = std::max(1, measured.repeats);
+
+  // The jam first: where the rig and the simulation disagree, nothing else is comparable.
+  int sim_jammed = 0;
+  for (const auto& s : simulated) sim_jammed += s.jammed.value_or(false) ? 1 : 0;
+  const int sim_n = int(simulated.size());
+  const bool sim_verdict = 2 * sim_jammed >= sim_n;
+  // The rig's jam as recorded, or else read off its load cell: a profile with a steady window flowed.
+  std::optional<bool> rig_jammed_recorded = measured.jammed;
+  if (!rig_jammed_recorded) {
+    const auto windows = discharge_windows(measured, options.hopper_mass_fraction);
+    if (std::any_of(windows.begin(), windows.end(), [](const auto& w) { return w.name == "steady"; }))
+      rig_jammed_recorded = false;
+  }
+  if (rig_jammed_recorded) {
+    const bool rig_verdict = *rig_jammed_recorded;
+    const int rig_jammed = rig_verdict ? repeats : 0;
+    Mismatch m;
+    m.channel = "jam";
+    m.window = "whole";
+    m.measured = rig_verdict ? 1.0 : 0.0;
+    m.simulated = double(sim_jammed) / double(sim_n);
+    const double p = fisher_one_sided(rig_jammed, repeats, sim_jammed, sim_n, rig_verdict);
+    // p >= 1/2 is no evidence either way: z = 0 there, not negative.
+    m.z = (rig_verdict ? 1.0 : -1.0) * std::clamp(normal_quantile_upper(p), 0.0, 40.0);
+    m.significant = rig_verdict != sim_verdict && p <= options.jam_p_value;
+    std::ostringstream words;
+    words << (rig_verdict ? "the rig jammed" : "the rig flowed") << " (" << rig_jammed << " of " << repeats
+          << " repeats), the simulation " << (sim_verdict ? "jammed" : "flowed") << " (" << sim_jammed
+          << " of " << sim_n << " seeds jammed; one-sided Fisher p = " << number(p, 2) << ")";
+    m.description = words.str();
+    out.push_back(m);
+    if (rig_verdict != sim_verdict || rig_verdict) return out;
+  } else if (sim_verdict) {
+    return out;  // the simulation jammed and the recording does not say: no rate to compare
+  }
+
+  // The seeds that flowed, their windows and features.
+  std::vector<Observation> flowed;
+  for (const auto& s : simulated)
+    if (!s.jammed.value_or(false)) flowed.push_back(s);
+  std::vector<Features> sim_features;
+  std::vector<std::vector<DischargeWindow>> sim_windows;
+  for (const auto& s : flowed) {
+    sim_windows.push_back(discharge_windows(s, options.hopper_mass_fraction));
+    sim_features.push_back(features_of(s, options.hopper_mass_fraction, {}));
+  }
+  // A recording without a load cell is read over the simulation's mean windows.
+  std::vector<DischargeWindow> mean_windows;
+  if (!sim_windows.empty())
+    for (const auto& w : sim_windows.front()) {
+      double b = 0.0, e = 0.0;
+      int n = 0;
+      for (const auto& ws : sim_windows)
+        for (const auto& x : ws)
+          if (x.name == w.name) b += x.begin_s, e += x.end_s, ++n;
+      mean_windows.push_back({w.name, b / n, e / n});
+    }
+  const Features rig = features_of(measured, options.hopper_mass_fraction, mean_windows);
+
+  for (const auto& [key, feature] : rig) {
+    std::vector<double> values;
+    for (const auto& f : sim_features)
+      if (const auto it = f.find(key); it != f.end()) values.push_back(it->second.value);
+    if (values.empty()) continue;
+    const double n = double(values.size());
+    const double sim_mean = mean(values), sim_sd = sample_sd(values);
+    // The seeds' scatter stands for one discharge's; the rig's own reported scatter replaces it
+    // for the rig's side when it has one (Feature::reported_sd, already divided by sqrt R).
+    double variance = sim_sd * sim_sd / n + feature.noise_sd * feature.noise_sd;
+    if (!feature.reported_sd) variance += sim_sd * sim_sd / double(repeats);
+    const double scale = std::max(std::abs(feature.value), std::abs(sim_mean));
+    const double noise = std::max(std::sqrt(variance), 1e-9 * scale);
+    Mismatch m;
+    m.channel = key.first;
+    m.window = key.second;
+    m.measured = feature.value;
+    m.simulated = sim_mean;
+    m.simulated_sd = sim_sd;
+    m.noise_sd = noise;
+    m.z = noise > 0.0 ? (feature.value - sim_mean) / noise : 0.0;
+    const double relative = sim_mean != 0.0 ? (feature.value - sim_mean) / std::abs(sim_mean) : 0.0;
+    m.significant =
+        std::abs(m.z) >= options.z_threshold && std::abs(relative) >= options.min_relative_difference;
+    std::ostringstream words;
+    const std::string where = window_words(m.window);
+    const std::string tail = " (z = " + number(m.z, 2) + ")";
+    if (m.channel == "flow_rate") {
+      m.unit = "kg_s";
+      words << "flow rate " << number(std::abs(relative) * 100.0, 2) << " % "
+            << (relative < 0 ? "low" : "high") << " " << where << ": " << number(m.measured)
+            << " kg/s measured, " << number(m.simulated) << " simulated" << tail;
+    } else if (m.channel == "discharge_time") {
+      m.unit = "s";
+      words << "discharge time " << number(std::abs(relative) * 100.0, 2) << " % "
+            << (relative < 0 ? "short" : "long") << ": " << number(m.measured) << " s measured, "
+            << number(m.simulated) << " simulated" << tail;
+    } else if (m.channel == "mfi") {
+      words << "MFI " << number(m.measured, 2) << " measured, " << number(m.simulated, 2) << " simulated";
+      const bool rig_mass = m.measured > 0.3, sim_mass = m.simulated > 0.3;
+      if (rig_mass != sim_mass)
+        words << ": " << (rig_mass ? "mass" : "funnel") << " flow where the simulation has "
+              << (sim_mass ? "mass" : "funnel") << " flow";
+      words << tail;
+    } else {
+      m.unit = "Pa";
+      const std::string sensor = m.channel.substr(std::string("wall_pressure_").size());
+      words << "sensor " << sensor << " reads " << number(sim_mean != 0.0 ? m.measured / sim_mean : 0.0, 3)
+            << "x the simulation " << where << ": " << number(m.measured, 4) << " Pa measured, "
+            << number(m.simulated, 4) << " simulated" << tail;
+    }
+    m.description = words.str();
+    out.push_back(m);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [](const Mismatch& a, const Mismatch& b) { return std::abs(a.z) > std::abs(b.z); });
+  return out;
+}
+
+}  // namespace silo::diagnosis

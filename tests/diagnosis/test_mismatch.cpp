@@ -1,0 +1,199 @@
+// Locating mismatches: windows and rates against closed forms, the noise estimate against a known
+// noise, and the verdicts on synthetic discharges with a known difference (and with none).
+#include "silo/diagnosis/mismatch.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+using namespace silo::diagnosis;
+
+namespace {
+
+struct Discharge {
+  double flow_rate_kg_s = 0.4;
+  double charge_kg = 7.0;
+  double mass_noise_kg = 0.0;  ///< load cell sample noise (sd)
+  double pressure_noise_Pa = 0.0;
+  std::vector<double> pressure_Pa = {900.0, 1050.0, 600.0, 280.0, 50.0};  ///< A-E, steady
+};
+
+/// A linear discharge (sampled every 0.05 s, a plateau after it), five sensors at constant means,
+/// white noise on both instruments.
+Observation make(const Discharge& d, unsigned seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  Observation o;
+  const double end_s = d.charge_kg / d.flow_rate_kg_s + 3.0;
+  for (double t = 0.0; t <= end_s; t += 0.05) {
+    o.time_s.push_back(t);
+    o.mass_kg.push_back(std::min(d.flow_rate_kg_s * t, d.charge_kg) + d.mass_noise_kg * unit(rng));
+  }
+  o.sensors = {"A", "B", "C", "D", "E"};
+  o.pressure_time_s = o.time_s;
+  o.pressure_Pa.resize(5);
+  for (std::size_t k = 0; k < 5; ++k)
+    for (std::size_t i = 0; i < o.time_s.size(); ++i)
+      o.pressure_Pa[k].push_back(d.pressure_Pa[k] + d.pressure_noise_Pa * unit(rng));
+  o.jammed = false;
+  return o;
+}
+
+/// n seeds whose flow rate and pressures scatter by 1 % (the DEM's seed-to-seed scatter).
+std::vector<Observation> seeds(const Discharge& d, int n, unsigned first_seed) {
+  std::vector<Observation> out;
+  std::mt19937_64 rng(first_seed);
+  std::normal_distribution<double> scatter(1.0, 0.01);
+  for (int i = 0; i < n; ++i) {
+    Discharge s = d;
+    s.flow_rate_kg_s *= scatter(rng);
+    for (double& p : s.pressure_Pa) p *= scatter(rng);
+    out.push_back(make(s, first_seed + 100u + unsigned(i)));
+  }
+  return out;
+}
+
+const Mismatch* find(const std::vector<Mismatch>& ms, const std::string& channel, const std::string& window) {
+  for (const auto& m : ms)
+    if (m.channel == channel && m.window == window) return &m;
+  return nullptr;
+}
+
+int significant_count(const std::vector<Mismatch>& ms) {
+  int n = 0;
+  for (const auto& m : ms) n += m.significant ? 1 : 0;
+  return n;
+}
+
+}  // namespace
+
+TEST(DischargeWindows, AreTheFractionsOfALinearDischargeInClosedForm) {
+  const Observation o = make({}, 1);
+  const auto windows = discharge_windows(o, 0.2);
+  ASSERT_EQ(windows.size(), 4u);
+  // m = 0.4 t up to 7 kg: fraction f is reached at f 7 / 0.4 s.
+  EXPECT_EQ(windows[0].name, "start-up");
+  EXPECT_NEAR(windows[0].end_s, 0.10 * 17.5, 1e-9);
+  EXPECT_EQ(windows[1].name, "steady");
+  EXPECT_NEAR(windows[1].begin_s, 0.20 * 17.5, 1e-9);
+  EXPECT_NEAR(windows[1].end_s, 0.80 * 17.5, 1e-9);
+  EXPECT_EQ(windows[2].name, "barrel-empty");
+  EXPECT_NEAR(windows[2].begin_s, 0.75 * 17.5, 1e-9);
+  EXPECT_NEAR(windows[2].end_s, 0.85 * 17.5, 1e-9);
+  EXPECT_EQ(windows[3].name, "end");
+  EXPECT_NEAR(windows[3].end_s, 0.995 * 17.5, 1e-9);
+  EXPECT_EQ(discharge_windows(o, std::nullopt).size(), 3u);
+  EXPECT_NEAR(*flow_rate_over(o, windows[1].begin_s, windows[1].end_s), 0.4, 1e-12);
+}
+
+TEST(SampleNoise, RecoversTheSdOfWhiteNoiseOnASmoothSignal) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> noise(0.0, 0.003);
+  std::vector<double> v;
+  for (int i = 0; i < 20000; ++i) v.push_back(0.4 * 0.01 * i + 0.2 * std::sin(0.001 * i) + noise(rng));
+  EXPECT_NEAR(sample_noise_sd(v), 0.003, 0.00015);
+  EXPECT_NEAR(normal_quantile_upper(0.025), 1.959964, 1e-6);
+  EXPECT_NEAR(normal_quantile_upper(0.5), 0.0, 1e-12);
+}
+
+TEST(LocateMismatches, FindsNothingWhereTheRigIsAnotherSeedOfTheSameModel) {
+  Discharge d;
+  d.mass_noise_kg = 0.005;
+  d.pressure_noise_Pa = 30.0;
+  const auto sims = seeds(d, 4, 10);
+  const auto rig = seeds(d, 1, 50).front();
+  const auto ms = locate_mismatches(rig, sims, {3.0, 0.02, 0.05, 0.2});
+  EXPECT_GE(ms.size(), 20u);  // flow rate and five sensors in four windows, time, jam
+  EXPECT_EQ(significant_count(ms), 0) << ms.front().description;
+}
+
+TEST(LocateMismatches, NamesALowFlowRateInWordsAndNumbers) {
+  Discharge d;
+  d.mass_noise_kg = 0.005;
+  const auto sims = seeds(d, 3, 10);
+  Discharge slow = d;
+  slow.flow_rate_kg_s = 0.4 * 0.78;
+  const auto ms = locate_mismatches(make(slow, 77), sims);
+  const Mismatch* m = find(ms, "flow_rate", "steady");
+  ASSERT_NE(m, nullptr);
+  EXPECT_TRUE(m->significant);
+  EXPECT_LT(m->z, -3.0);
+  EXPECT_NEAR(m->measured, 0.312, 0.002);
+  EXPECT_NE(m->description.find("flow rate 22 % low during steady discharge"), std::string::npos)
+      << m->description;
+  const Mismatch* t = find(ms, "discharge_time", "whole");
+  ASSERT_NE(t, nullptr);
+  EXPECT_TRUE(t->significant);
+  EXPECT_NE(t->description.find("long"), std::string::npos);
+  // The sensors read the same: none of them is blamed.
+  for (const auto& x : ms)
+    if (x.channel.rfind("wall_pressure_", 0) == 0) {
+      EXPECT_FALSE(x.significant) << x.description;
+    }
+}
+
+TEST(LocateMismatches, NamesTheOneSensorThatReadsHigh) {
+  Discharge d;
+  d.pressure_noise_Pa = 30.0;
+  const auto sims = seeds(d, 3, 10);
+  Discharge high_c = d;
+  high_c.pressure_Pa[2] *= 1.8;
+  const auto ms = locate_mismatches(make(high_c, 78), sims);
+  const Mismatch* m = find(ms, "wall_pressure_C", "steady");
+  ASSERT_NE(m, nullptr);
+  EXPECT_TRUE(m->significant);
+  EXPECT_NE(m->description.find("sensor C reads 1.8"), std::string::npos) << m->description;
+  EXPECT_NE(m->description.find("x the simulation during steady discharge"), std::string::npos)
+      << m->description;
+  for (const auto& x : ms)
+    if (x.channel != "wall_pressure_C") {
+      EXPECT_FALSE(x.significant) << x.description;
+    }
+  EXPECT_EQ(ms.front().channel, "wall_pressure_C");  // the largest |z| first
+}
+
+TEST(LocateMismatches, AJamTheSimulationMissesNeedsEnoughRepeatsToBeSignificant) {
+  const auto sims = seeds({}, 3, 10);
+  Observation rig;
+  rig.jammed = true;
+  rig.repeats = 5;  // the study: five repeats, all jammed
+  auto ms = locate_mismatches(rig, sims);
+  ASSERT_EQ(ms.size(), 1u);
+  EXPECT_EQ(ms[0].channel, "jam");
+  EXPECT_TRUE(ms[0].significant);
+  EXPECT_NEAR(ms[0].z, normal_quantile_upper(1.0 / 56.0), 1e-9);  // Fisher: C(5,5) C(3,0) / C(8,5)
+  EXPECT_NE(ms[0].description.find("the rig jammed (5 of 5 repeats), the simulation flowed (0 of 3"),
+            std::string::npos)
+      << ms[0].description;
+  rig.repeats = 1;  // one jammed discharge against three flowing seeds: p = 1/4
+  ms = locate_mismatches(rig, sims);
+  ASSERT_EQ(ms.size(), 1u);
+  EXPECT_FALSE(ms[0].significant);
+}
+
+TEST(LocateMismatches, ATableOfOutcomesIsComparedWithItsReportedScatter) {
+  const auto sims = seeds({}, 3, 10);  // 0.40 kg/s
+  Observation rig;
+  rig.flow_rate_kg_s = 0.37;
+  rig.flow_rate_sd_kg_s = 0.01;
+  rig.repeats = 5;
+  rig.mfi = 0.27;
+  rig.mfi_sd = 0.02;
+  std::vector<Observation> with_mfi = sims;
+  for (auto& s : with_mfi) s.mfi = 0.44;
+  const auto ms = locate_mismatches(rig, with_mfi);
+  const Mismatch* rate = find(ms, "flow_rate", "steady");
+  ASSERT_NE(rate, nullptr);
+  EXPECT_TRUE(rate->significant);
+  // noise^2 = sim sd^2 / 3 + (0.01 / sqrt 5)^2
+  EXPECT_GT(rate->noise_sd, 0.01 / std::sqrt(5.0));
+  EXPECT_LT(rate->noise_sd, 0.01);
+  const Mismatch* mfi = find(ms, "mfi", "whole");
+  ASSERT_NE(mfi, nullptr);
+  EXPECT_TRUE(mfi->significant);
+  EXPECT_NE(mfi->description.find("funnel flow where the simulation has mass flow"), std::string::npos)
+      << mfi->description;
+}
