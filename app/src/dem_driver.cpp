@@ -92,9 +92,13 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
   const auto& wm = params.wall_material;
   const int m_wall =
       sim.add_material({"acrylic wall", wm.density_kg_m3, wm.youngs_modulus_Pa, wm.poisson_ratio});
-  sim.set_interaction(m_bean, m_bean,
-                      {params.particle_particle.restitution, params.particle_particle.friction,
-                       params.particle_particle.rolling_friction});
+  dem::InteractionProperties bean_bean{params.particle_particle.restitution,
+                                       params.particle_particle.friction,
+                                       params.particle_particle.rolling_friction};
+  bean_bean.liquid_bridge_volume_m3 = params.particle_particle.liquid_bridge_volume_m3;
+  bean_bean.surface_tension_N_m = params.particle_particle.surface_tension_N_m;
+  bean_bean.contact_angle_rad = params.particle_particle.contact_angle_deg * dem::pi / 180.0;
+  sim.set_interaction(m_bean, m_bean, bean_bean);
   sim.set_interaction(m_bean, m_wall,
                       {params.particle_wall.restitution, params.particle_wall.friction,
                        params.particle_wall.rolling_friction});

@@ -392,6 +392,17 @@ void declare_parameters(Schema& s, const std::string& subsection, const Interact
               "study: the default 0.05 is a guess (calibrate it)."
             : "Rolling friction coefficient mu_r = h / d bean-acrylic from a roll-out test, "
               "dimensionless (study, 12 %: 0.043); the default 0.05 is a generic placeholder.");
+  if (pp) {
+    s.real("Liquid bridge volume", d.liquid_bridge_volume_m3, 0.0, 1e-6, "m3",
+           "Liquid volume of one capillary bridge between two wet beans, in m3 (>= 0; 0: dry beans, no "
+           "cohesion). A bridge forms when two beans touch and pulls them together with Rabinovich's "
+           "force, 2 pi R gamma cos(theta) at contact, until the gap reaches (1 + theta/2) V^(1/3) "
+           "(dem/include/silo/dem/contact/capillary_bridge.hpp). Not measured by the study.");
+    s.real("Surface tension", d.surface_tension_N_m, 0.0, 1.0, "N/m",
+           "Surface tension of the bridge liquid, in N/m (water at 25 C: 0.072).");
+    s.real("Contact angle", d.contact_angle_deg, 0.0, 89.9, "deg",
+           "Contact angle of the bridge liquid on the bean surface, in degrees, in [0, 90).");
+  }
   s.leave();
 }
 
@@ -400,6 +411,11 @@ void parse_parameters(const ParameterHandler& prm, const std::string& subsection
   p.restitution = prm.get_double(path, "Restitution");
   p.friction = prm.get_double(path, "Friction");
   p.rolling_friction = prm.get_double(path, "Rolling friction");
+  if (subsection == "Particle-particle") {
+    p.liquid_bridge_volume_m3 = prm.get_double(path, "Liquid bridge volume");
+    p.surface_tension_N_m = prm.get_double(path, "Surface tension");
+    p.contact_angle_deg = prm.get_double(path, "Contact angle");
+  }
 }
 
 void declare_parameters(Schema& s, const ContactModelParameters& d) {

@@ -201,6 +201,7 @@ void Simulation::transfer_state(Self& self, Io& io) {
   io.array(self.pair_a_);
   io.array(self.pair_tangential_spring_);
   io.array(self.pair_rolling_spring_);
+  io.array(self.pair_bridge_);
   io.array(self.pair_load_);
   io.array(self.reverse_start_);
   io.array(self.pair_reverse_slot_);
@@ -215,6 +216,7 @@ void Simulation::transfer_state(Self& self, Io& io) {
   io.array(self.saved_partner_);
   io.array(self.saved_tangential_spring_);
   io.array(self.saved_rolling_spring_);
+  io.array(self.saved_bridge_);
   io.array(self.cell_triangle_start_);
   io.array(self.cell_triangles_);
   io.value(self.walls_binned_);
@@ -281,8 +283,8 @@ void Simulation::load_state(CheckpointReader& in) {
             "the sphere arrays differ in length");
   const std::size_t np = pair_b_.size();
   in.expect(pair_a_.size() == np && pair_tangential_spring_.size() == np &&
-                pair_rolling_spring_.size() == (rolling_has_spring() ? np : 0) && pair_load_.size() == np &&
-                pair_reverse_slot_.size() == np,
+                pair_rolling_spring_.size() == (rolling_has_spring() ? np : 0) && pair_bridge_.size() == np &&
+                pair_load_.size() == np && pair_reverse_slot_.size() == np,
             "the pair arrays differ in length");
   for (const std::uint8_t slots : wall_slot_count_)
     in.expect(slots <= max_wall_contacts_per_sphere, "a sphere with more wall contacts than it can hold");

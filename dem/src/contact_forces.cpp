@@ -36,17 +36,26 @@ inline double rolling_inertia_of(double mass, double radius) { return 1.4 * mass
 }  // namespace
 
 void Simulation::compute_forces(bool accumulate_impulses) {
+  // Dry beans take the loops without the bridge code (Cohesion = CapillaryNone compiles it out).
+  auto with_cohesion = [&](auto normal, auto rolling) {
+    using Normal = decltype(normal);
+    using Rolling = decltype(rolling);
+    if (has_capillary_bridges_)
+      compute_forces_with<Normal, Rolling, CapillaryBridge>();
+    else
+      compute_forces_with<Normal, Rolling, CapillaryNone>();
+  };
   switch (settings_.normal_tangential_law) {
     case NormalTangentialLaw::hertz_mindlin:
       switch (settings_.rolling_resistance) {
         case RollingResistanceModel::none:
-          compute_forces_with<HertzMindlin, RollingNone>();
+          with_cohesion(HertzMindlin{}, RollingNone{});
           break;
         case RollingResistanceModel::constant_torque:
-          compute_forces_with<HertzMindlin, RollingConstantTorque>();
+          with_cohesion(HertzMindlin{}, RollingConstantTorque{});
           break;
         case RollingResistanceModel::epsd:
-          compute_forces_with<HertzMindlin, RollingEPSD>();
+          with_cohesion(HertzMindlin{}, RollingEPSD{});
           break;
       }
       break;
@@ -55,7 +64,7 @@ void Simulation::compute_forces(bool accumulate_impulses) {
   forces_valid_ = true;
 }
 
-template <typename Normal, typename Rolling>
+template <typename Normal, typename Rolling, typename Cohesion>
 void Simulation::compute_forces_with() {
   const double dt = settings_.time_step_s;
   const double rolling_damping = settings_.rolling_damping_ratio;
@@ -110,6 +119,21 @@ void Simulation::compute_forces_with() {
         load.torque_b.setZero();
         pair_tangential_spring_[p].setZero();
         if constexpr (Rolling::has_history) pair_rolling_spring_[p].setZero();
+        if constexpr (Cohesion::enabled) {
+          // Apart, a standing bridge pulls along the centre line (no torque) until it ruptures.
+          if (pair_bridge_[p] != 0) {
+            const PairCoefficients& coeff = pair_table_(sphere_material_[a], sphere_material_[b]);
+            const double dist = std::sqrt(dist_sq);
+            const double gap = dist - reach;
+            if (gap < coeff.rupture_distance_m) {
+              const Vec3 f = -Cohesion::force_N(gap, ra * rb / reach, coeff) / dist * d;
+              load.force = f;
+              f_a += f;
+            } else {
+              pair_bridge_[p] = 0;
+            }
+          }
+        }
         continue;
       }
       ++contacts;
@@ -138,7 +162,14 @@ void Simulation::compute_forces_with() {
       ContactHistory history;
       history.tangential_displacement = pair_tangential_spring_[p];
       if constexpr (Rolling::has_history) history.rolling_torque = pair_rolling_spring_[p];
-      const ContactResult r = Normal::force(k, coeff, history, dt, normal_stiffness);
+      ContactResult r = Normal::force(k, coeff, history, dt, normal_stiffness);
+      if constexpr (Cohesion::enabled) {
+        // Touching wets the contact: a bridge forms (or stands) and pulls with its contact force.
+        if (coeff.bridge_volume_m3 > 0.0) {
+          pair_bridge_[p] = 1;
+          r.force -= Cohesion::force_N(0.0, k.effective_radius_m, coeff) * n;
+        }
+      }
       const Vec3 rolling = Rolling::torque(k, coeff.rolling_friction, r.normal_force_N, normal_stiffness,
                                            history, dt, rolling_damping);
       pair_tangential_spring_[p] = history.tangential_displacement;

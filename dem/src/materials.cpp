@@ -14,6 +14,11 @@ double damping_beta(double restitution) {
   return log_e / std::sqrt(log_e * log_e + pi * pi);
 }
 
+double rupture_distance_m(const InteractionProperties& interaction) {
+  if (!(interaction.liquid_bridge_volume_m3 > 0.0)) return 0.0;
+  return (1.0 + 0.5 * interaction.contact_angle_rad) * std::cbrt(interaction.liquid_bridge_volume_m3);
+}
+
 PairCoefficients make_pair_coefficients(const MaterialProperties& a, const MaterialProperties& b,
                                         const InteractionProperties& interaction) {
   PairCoefficients c;
@@ -24,6 +29,19 @@ PairCoefficients make_pair_coefficients(const MaterialProperties& a, const Mater
   c.beta = damping_beta(interaction.restitution);
   c.friction = interaction.friction;
   c.rolling_friction = interaction.rolling_friction;
+  if (!(interaction.liquid_bridge_volume_m3 >= 0.0) || !std::isfinite(interaction.liquid_bridge_volume_m3))
+    throw std::invalid_argument("the liquid bridge volume must be finite and not negative");
+  if (!(interaction.surface_tension_N_m >= 0.0) || !std::isfinite(interaction.surface_tension_N_m))
+    throw std::invalid_argument("the surface tension must be finite and not negative");
+  if (!(interaction.contact_angle_rad >= 0.0 && interaction.contact_angle_rad < 0.5 * pi))
+    throw std::invalid_argument(
+        "the contact angle must lie in [0, pi/2): a liquid that does not wet pulls nothing");
+  if (interaction.liquid_bridge_volume_m3 > 0.0) {
+    c.bridge_volume_m3 = interaction.liquid_bridge_volume_m3;
+    c.capillary_tension_N_m =
+        2.0 * pi * interaction.surface_tension_N_m * std::cos(interaction.contact_angle_rad);
+    c.rupture_distance_m = rupture_distance_m(interaction);
+  }
   return c;
 }
 

@@ -14,6 +14,19 @@
 namespace silo::dem {
 void Simulation::setup_grid() {
   skin_ = settings_.skin_m > 0.0 ? settings_.skin_m : 0.4 * 2.0 * max_sphere_radius_;
+  // A liquid bridge pulls until its rupture gap: a bridged pair must stay in the list that far
+  // apart, so the skin is at least 1.25 times the longest rupture gap (the default is widened;
+  // a skin set too short by hand is an error).
+  double rupture = 0.0;
+  for (std::size_t i = 0; i < interactions_.size(); ++i)
+    if (interaction_set_[i]) rupture = std::max(rupture, rupture_distance_m(interactions_[i]));
+  if (rupture > 0.0 && skin_ < 1.25 * rupture) {
+    if (settings_.skin_m > 0.0)
+      throw std::invalid_argument("the Verlet skin " + std::to_string(settings_.skin_m) +
+                                  " m is shorter than 1.25 times the liquid bridges' rupture gap " +
+                                  std::to_string(rupture) + " m");
+    skin_ = 1.25 * rupture;
+  }
   const double cutoff = 2.0 * max_sphere_radius_ + skin_;
   for (int d = 0; d < 3; ++d) {
     const double extent = settings_.domain_max_m[d] - settings_.domain_min_m[d];
@@ -78,7 +91,7 @@ void Simulation::save_pair_history() {
   const bool rolling = rolling_has_spring();
   auto has_history = [&](std::size_t p) {
     return pair_tangential_spring_[p].squaredNorm() > 0.0 ||
-           (rolling && pair_rolling_spring_[p].squaredNorm() > 0.0);
+           (rolling && pair_rolling_spring_[p].squaredNorm() > 0.0) || pair_bridge_[p] != 0;
   };
   saved_start_.assign(next_sphere_id_ + 1, 0);
   std::size_t count = 0;
@@ -92,6 +105,7 @@ void Simulation::save_pair_history() {
   saved_partner_.resize(count);
   saved_tangential_spring_.resize(count);
   saved_rolling_spring_.resize(rolling ? count : 0);
+  saved_bridge_.resize(count);
   std::vector<std::uint32_t> fill(saved_start_.begin(), saved_start_.end() - 1);
   for (std::size_t p = 0; p < pair_a_.size(); ++p) {
     if (!has_history(p)) continue;
@@ -101,6 +115,7 @@ void Simulation::save_pair_history() {
     saved_partner_[slot] = std::max(ga, gb);
     saved_tangential_spring_[slot] = pair_tangential_spring_[p];
     if (rolling) saved_rolling_spring_[slot] = pair_rolling_spring_[p];
+    saved_bridge_[slot] = pair_bridge_[p];
   }
   history_saved_ = true;
 }
@@ -207,6 +222,7 @@ void Simulation::build_pair_list() {
   const bool rolling = rolling_has_spring();
   pair_tangential_spring_.resize(total);
   pair_rolling_spring_.resize(rolling ? total : 0);
+  pair_bridge_.resize(total);
   pair_load_.resize(total);
   // Each block writes its pairs at their place in the merged list.
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads) if (blocks > 1)
@@ -227,6 +243,7 @@ void Simulation::build_pair_list() {
       if (rolling)
         pair_rolling_spring_[offset + i] =
             source == no_history ? Vec3(Vec3::Zero()) : saved_rolling_spring_[source];
+      pair_bridge_[offset + i] = source == no_history ? std::uint8_t{0} : saved_bridge_[source];
     }
   }
 

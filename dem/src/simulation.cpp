@@ -268,6 +268,9 @@ void Simulation::build_pair_table() {
       }
     }
   }
+  has_capillary_bridges_ = false;
+  for (const int a : particle_materials)
+    for (const int b : particle_materials) has_capillary_bridges_ |= pair_table_(a, b).bridge_volume_m3 > 0.0;
   pair_table_ready_ = true;
 }
 
@@ -435,10 +438,12 @@ std::vector<MemoryUse> Simulation::memory_by_structure() const {
       {"cell grid",
        total_capacity_bytes(cell_start_, cell_spheres_, sphere_cell_, cell_triangle_start_, cell_triangles_)},
       {"pair list", total_capacity_bytes(pair_start_, pair_a_, pair_b_, reverse_start_, pair_reverse_slot_)},
-      {"pair contact history", total_capacity_bytes(pair_tangential_spring_, pair_rolling_spring_)},
+      {"pair contact history",
+       total_capacity_bytes(pair_tangential_spring_, pair_rolling_spring_, pair_bridge_)},
       {"pair loads", total_capacity_bytes(pair_load_)},
       {"history saved over a rebuild",
-       total_capacity_bytes(saved_start_, saved_partner_, saved_tangential_spring_, saved_rolling_spring_)},
+       total_capacity_bytes(saved_start_, saved_partner_, saved_tangential_spring_, saved_rolling_spring_,
+                            saved_bridge_)},
       {"pair list build buffers", total_capacity_bytes(block_pairs_b_, block_pairs_source_, reverse_fill_)},
       {"clump pair groups",
        total_capacity_bytes(pair_group_of_, pair_group_start_, pair_group_members_, pair_touch_normal_,

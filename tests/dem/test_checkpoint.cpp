@@ -24,11 +24,14 @@ struct GateBox {
   std::unique_ptr<RainInserter> spheres, clumps;
 
   explicit GateBox(bool with_clumps = true,
-                   SimulationSettings settings = testing::small_box_settings(2e-5, 0.1)) {
+                   SimulationSettings settings = testing::small_box_settings(2e-5, 0.1),
+                   double liquid_bridge_volume_m3 = 0.0) {
     sim = std::make_unique<Simulation>(settings);
     const int m = sim->add_material({"bean", 1200.0, 5e7, 0.138});
     const int w = sim->add_material(testing::acrylic());
-    sim->set_interaction(m, m, {0.4, 0.3, 0.05});
+    InteractionProperties bean_bean{0.4, 0.3, 0.05};
+    bean_bean.liquid_bridge_volume_m3 = liquid_bridge_volume_m3;
+    sim->set_interaction(m, m, bean_bean);
     sim->set_interaction(m, w, {0.4, 0.27, 0.04});
     sim->add_wall(TriangleMeshWall("sides", testing::cylinder_inner_surface(0.04, 0.1, 24, 8), w));
     gate = sim->add_wall(TriangleMeshWall("gate", testing::flat_square(0.1, 6, 0.02), w));
@@ -112,6 +115,26 @@ TEST(Checkpoint, ARestoredSystemStepsOnBitwiseAsTheOriginal) {
   }
 }
 
+// Wet beans: the capillary bridges (standing between beans apart as well as touching) are saved
+// with the rest; a twin restored from the file steps on bitwise as the original.
+TEST(Checkpoint, CapillaryBridgesAreSavedAndRestored) {
+  constexpr double bridge_volume_m3 = 1e-10;
+  GateBox reference(true, testing::small_box_settings(2e-5, 0.1), bridge_volume_m3);
+  reference.advance(0, 4000);
+  GateBox original(true, testing::small_box_settings(2e-5, 0.1), bridge_volume_m3);
+  original.advance(0, 2500);
+  std::stringstream file;
+  original.save(file);
+  GateBox twin(true, testing::small_box_settings(2e-5, 0.1), bridge_volume_m3);
+  twin.load(file);
+  twin.advance(2500, 4000);
+  EXPECT_EQ(twin.state(), reference.state());
+  // The bridges changed the trajectory: the dry box is elsewhere by then.
+  GateBox dry;
+  dry.advance(0, 4000);
+  EXPECT_NE(dry.state(), reference.state());
+}
+
 SimulationSettings type_c_settings() {
   SimulationSettings s = testing::small_box_settings(2e-5, 0.1);
   s.rolling_resistance = RollingResistanceModel::epsd;
@@ -143,13 +166,17 @@ TEST(Checkpoint, TypeCRollingSpringsAreSavedAndAnotherRollingModelIsRefused) {
 }
 
 // The contact histories carry over every rebuild of the neighbour lists by global id (the
-// tangential springs and, for type C, the rolling springs): a twin whose skin is a fifth as thick
-// rebuilds its lists about twice as often and follows the bitwise same trajectory. The cell grid is one
-// cell in both (a box smaller than a cell; the particles outside it are clamped into it) and
+// tangential springs, for type C the rolling springs, and the capillary bridges): a twin whose skin is a
+// fifth as thick rebuilds its lists about twice as often and follows the bitwise same trajectory. The cell
+// grid is one cell in both (a box smaller than a cell; the particles outside it are clamped into it) and
 // neither reorders its bodies, so that both list the touching pairs in the same order.
 TEST(NeighbourLists, TheContactHistoryCarriesOverEveryRebuild) {
-  for (const RollingResistanceModel rolling :
-       {RollingResistanceModel::constant_torque, RollingResistanceModel::epsd}) {
+  // Dry with either rolling model, and wet (capillary bridges, which outlive the contact).
+  for (const auto& variant :
+       {std::pair{RollingResistanceModel::constant_torque, 0.0}, std::pair{RollingResistanceModel::epsd, 0.0},
+        std::pair{RollingResistanceModel::constant_torque, 1e-10}}) {
+    const RollingResistanceModel rolling = variant.first;
+    const double bridge_volume_m3 = variant.second;
     auto settings = [&](double skin_m) {
       SimulationSettings s = testing::small_box_settings(2e-5, 0.001);
       s.rolling_resistance = rolling;
@@ -157,7 +184,7 @@ TEST(NeighbourLists, TheContactHistoryCarriesOverEveryRebuild) {
       s.reorder_every_rebuilds = 0;
       return s;
     };
-    GateBox thick(true, settings(0.005)), thin(true, settings(0.001));
+    GateBox thick(true, settings(0.005), bridge_volume_m3), thin(true, settings(0.001), bridge_volume_m3);
     // To step 3000 the beans rain onto the closed gate and settle on it; then it slides away.
     thick.advance(0, 3000);
     thin.advance(0, 3000);

@@ -88,6 +88,10 @@ struct InteractionParameters {     // subsections Particle-particle and Particle
   double restitution = 0.5;        // Restitution, in (0, 1]
   double friction = 0.3;           // Friction (Coulomb sliding coefficient)
   double rolling_friction = 0.05;  // Rolling friction (mu_r, dimensionless)
+  // Particle-particle only: capillary cohesion between wet beans (0 volume: dry).
+  double liquid_bridge_volume_m3 = 0.0;  // Liquid bridge volume, m3
+  double surface_tension_N_m = 0.072;    // Surface tension, N/m
+  double contact_angle_deg = 0.0;        // Contact angle, degrees
 };
 
 struct ContactModelParameters {                         // subsection Contact model

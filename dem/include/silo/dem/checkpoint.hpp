@@ -43,8 +43,9 @@ inline constexpr bool is_checkpoint_bytes_v =
 class CheckpointWriter {
 public:
   // 2: wall contacts stored compact; 3: pair loads stored in the reverse index's order; 4: contact
-  // history per part; 5: the marker layer's result holds the classes' spreads
-  static constexpr std::uint32_t format_version = 5;
+  // history per part; 5: the marker layer's result holds the classes' spreads; 6: the pairs' capillary
+  // bridges
+  static constexpr std::uint32_t format_version = 6;
 
   /// Writes the magic word and the format version.
   explicit CheckpointWriter(std::ostream& out);

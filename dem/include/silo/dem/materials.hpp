@@ -24,6 +24,11 @@ struct InteractionProperties {
   double restitution = 0.5;       ///< coefficient of restitution, in (0, 1]
   double friction = 0.5;          ///< Coulomb sliding coefficient mu
   double rolling_friction = 0.0;  ///< rolling resistance coefficient mu_r (dimensionless)
+  /// Capillary cohesion (contact/capillary_bridge.hpp): the liquid volume of one bridge, m3;
+  /// 0 is a dry contact.
+  double liquid_bridge_volume_m3 = 0.0;
+  double surface_tension_N_m = 0.072;  ///< of the bridge liquid (water at 25 C)
+  double contact_angle_rad = 0.0;      ///< of the liquid on the beans, in [0, pi/2)
 };
 
 /// The pair constants of the Hertz-Mindlin law, precomputed once per pair of materials.
@@ -33,10 +38,17 @@ struct PairCoefficients {
   double beta = 0.0;                 ///< ln e / sqrt(ln^2 e + pi^2); zero for e = 1
   double friction = 0.0;
   double rolling_friction = 0.0;
+  double bridge_volume_m3 = 0.0;       ///< liquid bridge volume V; 0: no cohesion
+  double capillary_tension_N_m = 0.0;  ///< 2 pi gamma cos(theta): the bridge force per Derjaguin radius
+  double rupture_distance_m = 0.0;     ///< H_r = (1 + theta / 2) V^(1/3) (Lian et al. 1993)
 };
 
 /// beta(e) of the damping term; the form of Tsuji et al. (1992) used by EDEM and LIGGGHTS.
 double damping_beta(double restitution);
+
+/// The gap at which a liquid bridge of the interaction ruptures, H_r = (1 + theta / 2) V^(1/3)
+/// (Lian et al. 1993); 0 for a dry interaction.
+double rupture_distance_m(const InteractionProperties& interaction);
 
 /// E*, G* and beta for one pair of materials (REFERENCE.md, Hertz-Mindlin no-slip).
 PairCoefficients make_pair_coefficients(const MaterialProperties& a, const MaterialProperties& b,

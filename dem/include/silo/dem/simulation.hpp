@@ -218,7 +218,7 @@ private:
   void cell_coordinates(const Vec3& x, int& i, int& j, int& k) const;
   // contact_forces.cpp
   void compute_forces(bool accumulate_impulses);
-  template <typename Normal, typename Rolling>
+  template <typename Normal, typename Rolling, typename Cohesion>
   void compute_forces_with();
   void accumulate_wall_loads(bool accumulate_impulses);
   void build_pair_table();
@@ -305,6 +305,9 @@ private:
   // of the memory per bean (results/bench/README.md).
   std::vector<Vec3> pair_tangential_spring_;  // ContactHistory::tangential_displacement
   std::vector<Vec3> pair_rolling_spring_;     // ContactHistory::rolling_torque; empty without one
+  // 1 where a capillary bridge stands between the pair (formed at contact, kept to its rupture
+  // gap: contact/capillary_bridge.hpp); all 0 for dry beans. One byte per pair, always kept.
+  std::vector<std::uint8_t> pair_bridge_;
   // This step's force of each pair on sphere a and its torque on sphere b, side by side, stored in
   // the order of the reverse index (by b, then pair order): the pair loop scatters its writes, and
   // the gather of each sphere b reads its loads as one run (a's share is summed in the pair loop).
@@ -327,10 +330,12 @@ private:
   std::vector<std::uint32_t> body_wall_start_, body_wall_sphere_;
   std::vector<Vec3> body_wall_normal_;
   bool has_clumps_ = false;
+  bool has_capillary_bridges_ = false;  // some particle pair of materials has a liquid bridge volume
   // History saved across a rebuild, keyed by sphere global ids (CSR by the smaller id).
   std::vector<std::uint32_t> saved_start_;
   std::vector<GlobalId> saved_partner_;
   std::vector<Vec3> saved_tangential_spring_, saved_rolling_spring_;
+  std::vector<std::uint8_t> saved_bridge_;
   // Per block of first spheres while the list is built: the second sphere of each pair found and
   // the slot of its saved history (~0u: none); and per block the wall candidates found.
   std::vector<std::vector<std::uint32_t>> block_pairs_b_, block_pairs_source_, block_candidates_;

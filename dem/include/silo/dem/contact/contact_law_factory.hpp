@@ -4,6 +4,7 @@
 // beside this one, one enum value here and one case in that switch.
 #pragma once
 
+#include "silo/dem/contact/capillary_bridge.hpp"
 #include "silo/dem/contact/hertz_mindlin.hpp"
 #include "silo/dem/contact/rolling_resistance.hpp"
 
