@@ -28,6 +28,15 @@ include(cmake/SiloWarnings.cmake)
 # ---------------------------------------------------------------------------------------------
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# The diagnosis's fits: NLopt's C++ interface (nlopt.hpp, libnlopt-cxx-dev). Debian installs two
+# NLopt package configurations, nlopt (the C library, NLopt::nlopt) and nlopt_cxx
+# (NLopt::nlopt_cxx); nlopt.hpp wraps the C interface, so either library serves it.
+find_package(NLopt 2.7 REQUIRED CONFIG)
+if(TARGET NLopt::nlopt_cxx)
+  set(SILO_NLOPT NLopt::nlopt_cxx)
+else()
+  set(SILO_NLOPT NLopt::nlopt)
+endif()
 
 if(NOT SILO_DEM_ONLY)
   find_package(deal.II 9.4 REQUIRED HINTS ${DEAL_II_DIR} /usr/share/cmake/deal.II)

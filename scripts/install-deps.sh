@@ -17,6 +17,7 @@ packages=(
   chromium            # the report test renders the page headless
   python3             # the bench scripts that tabulate runs, and their test
   xz-utils            # the parked-run archives of bench/validation-campaign and its test
+  libnlopt-cxx-dev    # derivative-free fits of the diagnosis (diagnosis/)
 )
 
 missing=()

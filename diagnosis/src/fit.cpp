@@ -1,0 +1,114 @@
+#include "silo/diagnosis/fit.hpp"
+
+#include <nlopt.hpp>
+
+#include <algorithm>
+#include <exception>
+#include <limits>
+#include <stdexcept>
+
+namespace silo::diagnosis {
+
+namespace {
+
+struct Objective {
+  const std::function<double(const std::vector<double>&)>* f = nullptr;
+  int evaluations = 0;
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<double> best_x;
+  std::exception_ptr error;
+};
+
+double call(unsigned n, const double* x, double* gradient, void* data) {
+  (void)gradient;  // derivative-free methods ask for none
+  auto& o = *static_cast<Objective*>(data);
+  std::vector<double> point(x, x + n);
+  double value = 0.0;
+  try {
+    value = (*o.f)(point);
+  } catch (...) {
+    o.error = std::current_exception();
+    throw nlopt::forced_stop();
+  }
+  ++o.evaluations;
+  if (value < o.best) {
+    o.best = value;
+    o.best_x = point;
+  }
+  return value;
+}
+
+const char* reason(nlopt::result r) {
+  switch (r) {
+    case nlopt::SUCCESS:
+      return "converged";
+    case nlopt::STOPVAL_REACHED:
+      return "objective reached its stop value";
+    case nlopt::FTOL_REACHED:
+      return "objective converged (relative tolerance)";
+    case nlopt::XTOL_REACHED:
+      return "parameters converged (relative tolerance)";
+    case nlopt::MAXEVAL_REACHED:
+      return "evaluation budget spent";
+    case nlopt::MAXTIME_REACHED:
+      return "time budget spent";
+    default:
+      return "stopped";
+  }
+}
+
+}  // namespace
+
+FitResult minimise(const std::function<double(const std::vector<double>&)>& f, std::vector<double> x0,
+                   const std::vector<double>& lower, const std::vector<double>& upper,
+                   const FitOptions& options) {
+  const std::size_t n = x0.size();
+  if (n == 0 || lower.size() != n || upper.size() != n)
+    throw std::invalid_argument("minimise: the start and the bounds differ in size (or are empty)");
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(lower[i] < upper[i]))
+      throw std::invalid_argument("minimise: an empty box in parameter " + std::to_string(i));
+    x0[i] = std::clamp(x0[i], lower[i], upper[i]);
+  }
+  nlopt::algorithm algorithm;
+  if (options.algorithm == "bobyqa")
+    algorithm = n == 1 ? nlopt::LN_COBYLA : nlopt::LN_BOBYQA;  // BOBYQA needs two or more parameters
+  else if (options.algorithm == "cobyla")
+    algorithm = nlopt::LN_COBYLA;
+  else if (options.algorithm == "neldermead")
+    algorithm = nlopt::LN_NELDERMEAD;
+  else
+    throw std::invalid_argument("minimise: unknown algorithm '" + options.algorithm +
+                                "' (bobyqa, cobyla, neldermead)");
+  nlopt::opt opt(algorithm, unsigned(n));
+  opt.set_lower_bounds(lower);
+  opt.set_upper_bounds(upper);
+  opt.set_maxeval(options.max_evaluations);
+  std::vector<double> tolerance(n), step(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    tolerance[i] = options.relative_tolerance * (upper[i] - lower[i]);
+    step[i] = 0.25 * (upper[i] - lower[i]);
+  }
+  opt.set_xtol_abs(tolerance);
+  opt.set_initial_step(step);
+  Objective objective;
+  objective.f = &f;
+  opt.set_min_objective(call, &objective);
+  FitResult result;
+  double value = 0.0;
+  try {
+    result.stop_reason = reason(opt.optimize(x0, value));
+  } catch (const nlopt::forced_stop&) {
+    if (objective.error) std::rethrow_exception(objective.error);
+    result.stop_reason = "stopped";
+  } catch (const nlopt::roundoff_limited&) {
+    result.stop_reason = "limited by round-off";
+  }
+  if (objective.error) std::rethrow_exception(objective.error);
+  result.parameters = objective.best_x.empty() ? x0 : objective.best_x;
+  result.objective = objective.best;
+  result.evaluations = objective.evaluations;
+  return result;
+}
+
+}  // namespace silo::diagnosis

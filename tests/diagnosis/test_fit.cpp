@@ -1,0 +1,59 @@
+// The derivative-free fit: known minima of smooth functions, bounds, the evaluation budget.
+#include "silo/diagnosis/fit.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+using namespace silo::diagnosis;
+
+TEST(Minimise, FindsTheRosenbrockValley) {
+  const auto rosenbrock = [](const std::vector<double>& x) {
+    return 100.0 * std::pow(x[1] - x[0] * x[0], 2) + std::pow(1.0 - x[0], 2);
+  };
+  FitOptions options;
+  options.max_evaluations = 2000;
+  options.relative_tolerance = 1e-8;
+  const FitResult r = minimise(rosenbrock, {-1.0, 2.0}, {-3.0, -3.0}, {3.0, 3.0}, options);
+  EXPECT_NEAR(r.parameters[0], 1.0, 1e-3);
+  EXPECT_NEAR(r.parameters[1], 1.0, 2e-3);
+  EXPECT_LT(r.objective, 1e-6);
+  EXPECT_LE(r.evaluations, 2000);
+}
+
+TEST(Minimise, OneParameterAndAMinimumBeyondTheBoundStopsAtTheBound) {
+  // chi^2 of a parameter whose best value (2.5) lies above the plausible range [0, 2].
+  const auto chi2 = [](const std::vector<double>& x) { return 4.0 * (x[0] - 2.5) * (x[0] - 2.5) + 3.0; };
+  const FitResult r = minimise(chi2, {0.5}, {0.0}, {2.0});
+  EXPECT_NEAR(r.parameters[0], 2.0, 1e-3);
+  EXPECT_NEAR(r.objective, 4.0, 1e-2);
+  const FitResult inside =
+      minimise([](const std::vector<double>& x) { return std::pow(x[0] - 0.7, 2); }, {0.1}, {0.0}, {2.0});
+  EXPECT_NEAR(inside.parameters[0], 0.7, 3e-3);
+}
+
+TEST(Minimise, KeepsToItsBudgetAndPassesOnTheObjectivesError) {
+  int calls = 0;
+  FitOptions options;
+  options.max_evaluations = 7;
+  const FitResult r = minimise(
+      [&](const std::vector<double>& x) {
+        ++calls;
+        return std::pow(x[0] - 1.0, 2) + std::pow(x[1] + 0.5, 2);
+      },
+      {0.0, 0.0}, {-2.0, -2.0}, {2.0, 2.0}, options);
+  EXPECT_EQ(r.evaluations, 7);
+  EXPECT_EQ(calls, 7);
+  EXPECT_EQ(r.stop_reason, "evaluation budget spent");
+  EXPECT_THROW(
+      minimise([](const std::vector<double>&) -> double { throw std::runtime_error("a run failed"); }, {0.0},
+               {-1.0}, {1.0}),
+      std::runtime_error);
+  EXPECT_THROW(minimise([](const std::vector<double>&) { return 0.0; }, {0.0}, {1.0}, {1.0}),
+               std::invalid_argument);
+  FitOptions unknown;
+  unknown.algorithm = "gradient descent";
+  EXPECT_THROW(minimise([](const std::vector<double>&) { return 0.0; }, {0.0}, {0.0}, {1.0}, unknown),
+               std::invalid_argument);
+}
