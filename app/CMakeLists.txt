@@ -29,6 +29,7 @@ add_library(silo_app STATIC
   src/figures.cpp
   src/report.cpp
   src/validate.cpp
+  src/diagnose.cpp
   src/validation_table.cpp
   src/shell_outputs.cpp
   src/wall_check.cpp
@@ -37,7 +38,7 @@ add_library(silo_app STATIC
 add_dependencies(silo_app silo_git_version)
 target_include_directories(silo_app PUBLIC include)
 target_link_libraries(silo_app
-  PUBLIC silo_dem silo_geometry silo_fem silo_coupling nlohmann_json::nlohmann_json
+  PUBLIC silo_dem silo_geometry silo_fem silo_coupling silo_diagnosis nlohmann_json::nlohmann_json
   PRIVATE silo_dealii VTK::CommonCore VTK::CommonDataModel VTK::IOXML silo_warnings)
 vtk_module_autoinit(TARGETS silo_app MODULES VTK::CommonCore VTK::CommonDataModel VTK::IOXML)
 

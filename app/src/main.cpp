@@ -1,5 +1,6 @@
 // The `silo` command: a thin layer over the libraries.
 #include "silo/app/dem_driver.hpp"
+#include "silo/app/diagnose.hpp"
 #include "silo/app/embedded_default_case.hpp"
 #include "silo/app/fem_driver.hpp"
 #include "silo/app/output_directory.hpp"
@@ -190,6 +191,80 @@ int main(int argc, char** argv) {
                    "Seconds between the status lines of the runs in progress (default 300)")
       ->check(CLI::Range(1.0, 1e6));
 
+  silo::app::DiagnoseOptions diagnose;
+  auto* diagnose_cmd = app.add_subcommand(
+      "diagnose",
+      "Locate where a rig's recording and the simulation of its case part, name the missing physics (or the "
+      "instrument, or the parameter to re-tune), fit it and show the fit improve");
+  std::string diagnose_recording, diagnose_case, diagnose_out;
+  diagnose_cmd
+      ->add_option("--recording", diagnose_recording, "The recording folder (README: the recording format)")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  diagnose_cmd
+      ->add_option("--case", diagnose_case, "The model's case deck (default: the recording's case.prm)")
+      ->check(CLI::ExistingFile);
+  diagnose_cmd->add_option("--out,-o", diagnose_out, "Output folder (created; must be empty unless --force)")
+      ->required();
+  diagnose_cmd
+      ->add_option("--seeds", diagnose.seeds, "Seeds of the baseline and of every paired run (default 3)")
+      ->check(CLI::Range(2, 100));
+  diagnose_cmd->add_option("--first-seed", diagnose.first_seed, "The first seed (default 1)")
+      ->check(CLI::Range(1, 1000000));
+  diagnose_cmd->add_option("--threads", diagnose.threads, "OpenMP threads of each run (default: the deck's)")
+      ->check(CLI::Range(1, 256));
+  diagnose_cmd
+      ->add_option("--candidates", diagnose.candidates,
+                   "Weigh only these candidates of the catalogue (comma-separated; default: all)")
+      ->delimiter(',');
+  diagnose_cmd
+      ->add_option("--fit-evaluations", diagnose.fit_evaluations,
+                   "Trial values of the best physics candidate's parameter the fit may run (default 6)")
+      ->check(CLI::Range(1, 200));
+  diagnose_cmd->add_flag("--force", diagnose.force, "Write into a non-empty output folder");
+
+  silo::app::ConcealOptions conceal;
+  auto* conceal_cmd = app.add_subcommand(
+      "conceal",
+      "Write a recording from the DEM with effects switched on that a diagnosis is not told about");
+  std::string conceal_case, conceal_out;
+  std::vector<std::string> conceal_effects;
+  conceal_cmd->add_option("case", conceal_case, "The case deck (.prm): the recording's condition")
+      ->required()
+      ->check(CLI::ExistingFile);
+  conceal_cmd->add_option("--out,-o", conceal_out, "The recording folder (the truth goes to OUT.truth.json)")
+      ->required();
+  conceal_cmd
+      ->add_option(
+          "--effect", conceal_effects,
+          "NAME=VALUE, a catalogue candidate switched on (repeatable): cohesion (liquid bridge volume, "
+          "m3), load_cell (drop height, m), pressure_sensor:C (sensor C's gain), pp_friction, "
+          "pp_rolling_friction, density (kg/m3)")
+      ->check(CLI::Validator(
+          [](std::string& e) -> std::string {
+            const auto eq = e.find('=');
+            if (eq == std::string::npos || eq == 0) return "expected NAME=VALUE";
+            try {
+              std::size_t used = 0;
+              std::stod(e.substr(eq + 1), &used);
+              return used == e.size() - eq - 1 ? "" : "VALUE is not a number";
+            } catch (const std::exception&) {
+              return "VALUE is not a number";
+            }
+          },
+          "NAME=VALUE"));
+  conceal_cmd->add_option("--seed", conceal.seed, "Packing seed of the run (default 1001)")
+      ->check(CLI::Range(1, 1000000000));
+  conceal_cmd
+      ->add_option("--time-step-factor", conceal.time_step_factor,
+                   "The run's time step over the deck's (default 0.8)")
+      ->check(CLI::Range(0.1, 1.0));
+  conceal_cmd->add_flag("--no-noise", "Write the instruments' readings without noise");
+  conceal_cmd->add_option("--noise-seed", conceal.noise_seed, "Seed of the instrument noise (default 7)");
+  conceal_cmd->add_option("--threads", conceal.threads, "OpenMP threads of the run (default: the deck's)")
+      ->check(CLI::Range(1, 256));
+  conceal_cmd->add_flag("--force", conceal.force, "Write into a non-empty recording folder");
+
   CLI11_PARSE(app, argc, argv);
 
   std::ostringstream command;
@@ -278,6 +353,24 @@ int main(int argc, char** argv) {
       check.command_line = command.str();
       check.quick_preset = recorded.procedure.fill_count > 0;
       return silo::app::run_wall_check(params, check);
+    }
+    if (conceal_cmd->parsed()) {
+      conceal.case_file = conceal_case;
+      conceal.output_directory = conceal_out;
+      conceal.noise = conceal_cmd->count("--no-noise") == 0;
+      for (const std::string& e : conceal_effects) {
+        const auto eq = e.find('=');
+        conceal.effects.emplace_back(e.substr(0, eq), std::stod(e.substr(eq + 1)));
+      }
+      conceal.command_line = command.str();
+      return silo::app::run_conceal(conceal);
+    }
+    if (diagnose_cmd->parsed()) {
+      diagnose.recording = diagnose_recording;
+      diagnose.case_file = diagnose_case;
+      diagnose.output_directory = diagnose_out;
+      diagnose.command_line = command.str();
+      return silo::app::run_diagnose(diagnose);
     }
     if (validate_cmd->parsed()) {
       const std::filesystem::path source(SILO_SOURCE_DIR);

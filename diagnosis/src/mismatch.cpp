@@ -76,6 +76,9 @@ Features features_of(const Observation& o, const std::optional<double>& hopper_f
   const bool own_windows = !windows.empty();
   if (!own_windows) windows = fallback;
   const double mass_noise = o.mass_kg.size() >= 3 ? sample_noise_sd(o.mass_kg) : 0.0;
+  // Each sensor's sample noise from its whole series (a window may hold too few samples to tell).
+  std::vector<double> sensor_noise(o.sensors.size(), 0.0);
+  for (std::size_t k = 0; k < o.sensors.size(); ++k) sensor_noise[k] = sample_noise_sd(o.pressure_Pa[k]);
   for (const auto& w : windows) {
     if (own_windows && w.name != "whole") {
       if (const auto rate = flow_rate_over(o, w.begin_s, w.end_s)) {
@@ -96,8 +99,7 @@ Features features_of(const Observation& o, const std::optional<double>& hopper_f
         if (o.pressure_time_s[i] >= w.begin_s && o.pressure_time_s[i] <= w.end_s)
           in_window.push_back(o.pressure_Pa[k][i]);
       if (in_window.empty()) continue;
-      const double noise =
-          in_window.size() >= 3 ? sample_noise_sd(in_window) / std::sqrt(double(in_window.size())) : 0.0;
+      const double noise = sensor_noise[k] / std::sqrt(double(in_window.size()));
       f[{"wall_pressure_" + o.sensors[k], w.name}] = {mean(in_window), noise};
     }
   }
@@ -153,6 +155,44 @@ double sample_noise_sd(const std::vector<double>& values) {
   const double centre = median(d2);
   for (double& x : d2) x = std::abs(x - centre);
   return 1.4826 * median(d2) / std::sqrt(6.0);
+}
+
+namespace {
+
+/// The regularised incomplete beta function I_x(a, b) by its continued fraction (Numerical
+/// Recipes' betacf form, evaluated with Lentz's method), on the side where it converges fast.
+double incomplete_beta(double a, double b, double x) {
+  if (x <= 0.0) return 0.0;
+  if (x >= 1.0) return 1.0;
+  const double log_front =
+      std::lgamma(a + b) - std::lgamma(a) - std::lgamma(b) + a * std::log(x) + b * std::log1p(-x);
+  if (x > (a + 1.0) / (a + b + 2.0)) return 1.0 - incomplete_beta(b, a, 1.0 - x);
+  constexpr double tiny = 1e-300;
+  double c = 1.0, d = 1.0 - (a + b) * x / (a + 1.0);
+  d = 1.0 / (std::abs(d) < tiny ? tiny : d);
+  double f = d;
+  for (int m = 1; m <= 500; ++m) {
+    const double m2 = 2.0 * m;
+    for (int half = 0; half < 2; ++half) {
+      const double numerator = half == 0 ? m * (b - m) * x / ((a + m2 - 1.0) * (a + m2))
+                                         : -(a + m) * (a + b + m) * x / ((a + m2) * (a + m2 + 1.0));
+      d = 1.0 + numerator * d;
+      d = 1.0 / (std::abs(d) < tiny ? tiny : d);
+      c = 1.0 + numerator / c;
+      if (std::abs(c) < tiny) c = tiny;
+      f *= c * d;
+      if (half == 1 && std::abs(c * d - 1.0) < 1e-15) return std::exp(log_front) * f / a;
+    }
+  }
+  return std::exp(log_front) * f / a;
+}
+
+}  // namespace
+
+double student_t_upper(double t, double dof) {
+  // P(T > t) = I_{nu / (nu + t^2)}(nu / 2, 1/2) / 2 for t >= 0, and 1 minus that for t < 0.
+  const double tail = 0.5 * incomplete_beta(0.5 * dof, 0.5, dof / (dof + t * t));
+  return t >= 0.0 ? tail : 1.0 - tail;
 }
 
 double normal_quantile_upper(double p) {
@@ -283,14 +323,28 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
     if (!feature.reported_sd) variance += sim_sd * sim_sd / double(repeats);
     const double scale = std::max(std::abs(feature.value), std::abs(sim_mean));
     const double noise = std::max(std::sqrt(variance), 1e-9 * scale);
+    // The seeds' share of the variance, estimated from n runs: the statistic is Student's t.
+    const double seeds_share = variance - feature.noise_sd * feature.noise_sd;
     Mismatch m;
     m.channel = key.first;
     m.window = key.second;
     m.measured = feature.value;
     m.simulated = sim_mean;
     m.simulated_sd = sim_sd;
+    const double t = noise > 0.0 ? (feature.value - sim_mean) / noise : 0.0;
+    m.z = t;
     m.noise_sd = noise;
-    m.z = noise > 0.0 ? (feature.value - sim_mean) / noise : 0.0;
+    if (seeds_share > 0.0 && n >= 2.0) {
+      const double dof = variance * variance * (n - 1.0) / (seeds_share * seeds_share);
+      auto z_of = [&](double tt) {
+        return std::min(normal_quantile_upper(std::max(student_t_upper(std::abs(tt), dof), 1e-300)), 37.0);
+      };
+      m.z = (t < 0.0 ? -1.0 : 1.0) * z_of(t);
+      // The noise sd the z is in units of (the t's sd widened by t / z), so that a chi^2 over
+      // features is a sum of the z^2, chi^2-distributed where nothing is missing.
+      const double probe = std::max(std::abs(t), 1e-3);
+      m.noise_sd = noise * probe / z_of(probe);
+    }
     const double relative = sim_mean != 0.0 ? (feature.value - sim_mean) / std::abs(sim_mean) : 0.0;
     m.significant =
         std::abs(m.z) >= options.z_threshold && std::abs(relative) >= options.min_relative_difference;

@@ -197,3 +197,30 @@ TEST(LocateMismatches, ATableOfOutcomesIsComparedWithItsReportedScatter) {
   EXPECT_NE(mfi->description.find("funnel flow where the simulation has mass flow"), std::string::npos)
       << mfi->description;
 }
+
+TEST(StudentT, TailsMatchTabulatedQuantiles) {
+  EXPECT_NEAR(student_t_upper(12.706, 1.0), 0.025, 1e-4);
+  EXPECT_NEAR(student_t_upper(2.920, 2.0), 0.05, 1e-4);
+  EXPECT_NEAR(student_t_upper(2.228, 10.0), 0.025, 1e-4);
+  EXPECT_NEAR(student_t_upper(1.960, 1e6), 0.025, 1e-4);
+  EXPECT_NEAR(student_t_upper(-2.228, 10.0), 0.975, 1e-4);
+  EXPECT_DOUBLE_EQ(student_t_upper(0.0, 4.0), 0.5);
+}
+
+TEST(LocateMismatches, ThreeSeedsWeighADifferenceAsStudentsTNotAsANormalZ) {
+  // A rig 3.6 seed-sd above three seeds with no instrument noise: t = 3.6 with 2 degrees of
+  // freedom is a two-in-a-hundred tail (z 2.0), not a 3.6-sigma one.
+  Observation rig;
+  rig.flow_rate_kg_s = 0.0;
+  std::vector<Observation> sims(3);
+  const double values[3] = {0.99, 1.0, 1.01};
+  for (int i = 0; i < 3; ++i) sims[std::size_t(i)].flow_rate_kg_s = values[i];
+  const double sd = 0.01, noise = sd * std::sqrt(1.0 + 1.0 / 3.0);
+  rig.flow_rate_kg_s = 1.0 + 3.6 * noise;
+  const auto ms = locate_mismatches(rig, sims);
+  const Mismatch* m = find(ms, "flow_rate", "steady");
+  ASSERT_NE(m, nullptr);
+  EXPECT_NEAR(m->z, normal_quantile_upper(student_t_upper(3.6, 2.0)), 1e-9);
+  EXPECT_LT(m->z, 2.1);
+  EXPECT_FALSE(m->significant);
+}

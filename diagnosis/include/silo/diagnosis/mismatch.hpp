@@ -18,11 +18,14 @@
 //   - the recording's: where it reports an sd over R repeats (outcomes.csv), sd^2 / R replaces
 //     s^2 / R; for a feature of a recorded series, the instrument's sample noise propagated to
 //     it (the noise from the series' second differences, robustly: sigma = 1.4826 MAD / sqrt(6)).
-// z = difference / sqrt(variance). A mismatch is significant when |z| >= z_threshold and the
-// relative difference is at least min_relative_difference. A jam is judged by the verdicts (a
-// discharge jammed when at least half its runs jammed, as `silo validate` does) and Fisher's exact
-// test on jammed counts (rig: repeats, simulation: seeds), one-sided p as z = Phi^-1(1 - p),
-// significant when the verdicts differ and p <= jam_p_value.
+// t = difference / sqrt(variance). The seeds' sd is itself estimated from n runs, so t is read as
+// Student's t with the Welch-Satterthwaite degrees of freedom nu = (a + b)^2 (n - 1) / a^2 (a the
+// seeds' share of the variance, b the recording's, known), and reported as the normal z of the same
+// tail probability: with three seeds a t of 3.6 is a z of 1.8, not a significant mismatch. A mismatch is
+// significant when |z| >= z_threshold and the relative difference is at least min_relative_difference. A jam
+// is judged by the verdicts (a discharge jammed when at least half its runs jammed, as `silo validate` does)
+// and Fisher's exact test on jammed counts (rig: repeats, simulation: seeds), one-sided p as z = Phi^-1(1 -
+// p), significant when the verdicts differ and p <= jam_p_value.
 #pragma once
 
 #include <optional>
@@ -66,7 +69,8 @@ struct Mismatch {
   double measured = 0.0;
   double simulated = 0.0;     ///< the mean over the seeds that flowed (jam: the share that jammed)
   double simulated_sd = 0.0;  ///< sample sd over the seeds
-  double noise_sd = 0.0;      ///< sd of the difference (both noises combined)
+  double noise_sd = 0.0;      ///< sd of the difference (both noises combined), widened for Student's t: z =
+                              ///< difference / noise_sd
   double z = 0.0;
   bool significant = false;
   std::string unit;         ///< kg_s, s, Pa, or empty
@@ -100,5 +104,9 @@ double sample_noise_sd(const std::vector<double>& values);
 
 /// Upper tail of the standard normal's inverse: z with P(Z > z) = p, for p in (0, 1).
 double normal_quantile_upper(double p);
+
+/// Upper tail of Student's t with `dof` degrees of freedom (> 0, not necessarily whole): P(T > t),
+/// from the regularised incomplete beta function (continued fraction, Lentz's method).
+double student_t_upper(double t, double dof);
 
 }  // namespace silo::diagnosis

@@ -1,0 +1,733 @@
+#include "silo/app/diagnose.hpp"
+
+#include "silo/app/atomic_file.hpp"
+#include "silo/app/dem_driver.hpp"
+#include "silo/app/figures.hpp"
+#include "silo/app/json_fields.hpp"
+#include "silo/app/output_directory.hpp"
+#include "silo/app/parameters.hpp"
+#include "silo/app/report.hpp"
+#include "silo/app/validation_table.hpp"
+#include "silo/app/version.hpp"
+#include "silo/coupling/dem_output.hpp"
+#include "silo/diagnosis/explanation.hpp"
+#include "silo/diagnosis/fit.hpp"
+#include "silo/diagnosis/instrument_models.hpp"
+#include "silo/diagnosis/mismatch.hpp"
+#include "silo/diagnosis/recording.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <random>
+#include <sstream>
+
+namespace silo::app {
+
+namespace fs = std::filesystem;
+using diagnosis::CandidateKind;
+using diagnosis::Observation;
+
+namespace {
+
+/// One candidate of the catalogue: what it changes, from which baseline value, probed where, and
+/// the range a fitted value must fall in to be believed.
+struct Candidate {
+  std::string name;
+  CandidateKind kind = CandidateKind::physics;
+  std::string parameter;  ///< in words, with its unit
+  double baseline = 0.0, probe = 0.0, low = 0.0, high = 0.0;
+  /// Physics and re-tuning: the deck at parameter value p.
+  std::function<void(CaseParameters&, double)> apply_to_case;
+  /// Instruments: what the instrument at parameter value p reads of one run.
+  std::function<Observation(const Observation&, double)> apply_to_observation;
+};
+
+std::string number_text(double v) {
+  std::ostringstream s;
+  s << std::setprecision(4) << v;
+  return s.str();
+}
+
+/// A changed entry as the run's manifest records it (the deck as parsed, then changed).
+void record_entry(CaseParameters& p, const std::string& subsection, const std::string& entry, double value) {
+  std::ostringstream s;
+  s << std::setprecision(17) << value;
+  p.as_parsed[subsection][entry] = s.str();
+}
+
+/// The catalogue for a case: its baseline values come from the deck.
+std::vector<Candidate> catalogue(const CaseParameters& base) {
+  std::vector<Candidate> c;
+  const double d = base.bean.shape == "clump"
+                       ? std::cbrt(base.bean.length_m * base.bean.width_m * base.bean.thickness_m)
+                       : base.bean.diameter_m;
+  const double bean_volume = dem::pi / 6.0 * d * d * d;
+  // Capillary bridges: the probe's liquid volume is 0.1 % of a bean's (a film of about 1 um over
+  // each contact's neighbourhood); plausible up to 5 % (beyond that the bed is a slurry).
+  c.push_back({"cohesion", CandidateKind::physics, "liquid bridge volume, m3", 0.0, 1e-3 * bean_volume, 0.0,
+               0.05 * bean_volume,
+               [](CaseParameters& p, double v) {
+                 p.particle_particle.liquid_bridge_volume_m3 = std::max(v, 0.0);
+                 record_entry(p, "Particle-particle", "Liquid bridge volume", std::max(v, 0.0));
+               },
+               nullptr});
+  // The load cell: the box below the orifice at a drop height h (the stream's fall time and impact).
+  c.push_back({"load_cell", CandidateKind::instrument, "drop height of the stream onto the load cell, m", 0.0,
+               0.2, 0.0, 2.0, nullptr, [](const Observation& o, double h) {
+                 Observation read = o;
+                 diagnosis::LoadCellModel cell;
+                 cell.drop_height_m = std::max(h, 0.0);
+                 if (!o.time_s.empty())
+                   read.mass_kg = diagnosis::load_cell_reading_kg(cell, o.time_s, o.mass_kg);
+                 return read;
+               }});
+  // One wall sensor's gain (a membrane sensor's calibration error), one candidate per sensor; the
+  // diagnosis reports the best of them as pressure_sensor.
+  for (const std::string& sensor : wall_sensor_names()) {
+    c.push_back({"pressure_sensor:" + sensor, CandidateKind::instrument, "gain of sensor " + sensor, 1.0, 1.2,
+                 0.3, 3.0, nullptr, [sensor](const Observation& o, double gain) {
+                   Observation read = o;
+                   for (std::size_t k = 0; k < o.sensors.size(); ++k)
+                     if (o.sensors[k] == sensor) {
+                       diagnosis::PressureSensorModel model;
+                       model.gain = std::max(gain, 1e-6);
+                       read.pressure_Pa[k] =
+                           diagnosis::pressure_sensor_reading_Pa(model, o.pressure_time_s, o.pressure_Pa[k]);
+                     }
+                   return read;
+                 }});
+  }
+  const double mu = base.particle_particle.friction;
+  c.push_back({"pp_friction", CandidateKind::recalibration, "bean-on-bean sliding friction", mu,
+               mu > 0.0 ? 1.2 * mu : 0.05, 0.0, 2.0,
+               [](CaseParameters& p, double v) {
+                 p.particle_particle.friction = std::max(v, 0.0);
+                 record_entry(p, "Particle-particle", "Friction", std::max(v, 0.0));
+               },
+               nullptr});
+  const double mu_r = base.particle_particle.rolling_friction;
+  c.push_back({"pp_rolling_friction", CandidateKind::recalibration, "bean-on-bean rolling friction", mu_r,
+               mu_r > 0.0 ? 1.5 * mu_r : 0.02, 0.0, 1.0,
+               [](CaseParameters& p, double v) {
+                 p.particle_particle.rolling_friction = std::max(v, 0.0);
+                 record_entry(p, "Particle-particle", "Rolling friction", std::max(v, 0.0));
+               },
+               nullptr});
+  const double rho = base.bean.density_kg_m3;
+  c.push_back({"density", CandidateKind::recalibration, "bean density, kg/m3", rho, 1.05 * rho, 0.5 * rho,
+               1.5 * rho,
+               [](CaseParameters& p, double v) {
+                 p.bean.density_kg_m3 = v;
+                 record_entry(p, "Bean", "Density", v);
+               },
+               nullptr});
+  return c;
+}
+
+std::string public_name(const std::string& name) { return name.substr(0, name.find(':')); }
+
+/// One seed of the case as `silo dem` leaves it, read as the rig's instruments would: the load
+/// cell, the wall sensors (their clock moved to the gate's opening), the MFI, the jam.
+Observation read_run(const fs::path& run) {
+  const fs::path dem = run / "dem";
+  std::ifstream in(dem / "summary.json");
+  if (!in) throw std::runtime_error("the run " + run.string() + " has no dem/summary.json");
+  nlohmann::json s;
+  in >> s;
+  Observation o;
+  o.jammed = json_fields::flag(s, "jammed");
+  const double mfi = json_fields::num(s, "mfi");
+  if (std::isfinite(mfi) && mfi > 0.0) o.mfi = mfi;
+  const auto load_cell = coupling::read_numeric_csv(dem / "mass.csv");
+  o.time_s = load_cell["time_s"];
+  o.mass_kg = load_cell["discharged_kg"];
+  const double open = json_fields::num(s, "open_time_s");
+  const auto sensors = coupling::read_numeric_csv(dem / "wall_sensors.csv");
+  for (const double t : sensors["time_s"]) o.pressure_time_s.push_back(t - open);
+  for (const std::string& name : wall_sensor_names()) {
+    o.sensors.push_back(name);
+    o.pressure_Pa.push_back(sensors[name + "_Pa"]);
+  }
+  // Only the discharge is compared: the sensors before the gate opened are the fill and the rest.
+  std::size_t first = 0;
+  while (first < o.pressure_time_s.size() && o.pressure_time_s[first] < 0.0) ++first;
+  o.pressure_time_s.erase(o.pressure_time_s.begin(), o.pressure_time_s.begin() + std::ptrdiff_t(first));
+  for (auto& p : o.pressure_Pa) p.erase(p.begin(), p.begin() + std::ptrdiff_t(first));
+  return o;
+}
+
+/// The rig's recording as an Observation.
+Observation measured_observation(const diagnosis::Recording& r) {
+  Observation o;
+  if (r.load_cell) {
+    o.time_s = r.load_cell->time_s;
+    o.mass_kg = r.load_cell->mass_kg;
+  }
+  if (r.wall_pressure) {
+    o.pressure_time_s = r.wall_pressure->time_s;
+    o.sensors = r.wall_pressure->sensors;
+    o.pressure_Pa = r.wall_pressure->pressure_Pa;
+  }
+  if (r.markers && r.markers->time_s.size() >= 2) {
+    // The index of the layer's mean velocities, its error from the samples' spread.
+    auto mean_sd = [](const std::vector<double>& v) {
+      const double m = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
+      double s = 0.0;
+      for (double x : v) s += (x - m) * (x - m);
+      return std::pair{m, std::sqrt(s / double(v.size() - 1))};
+    };
+    const auto [w, sw] = mean_sd(r.markers->v_wall_m_s);
+    const auto [c, sc] = mean_sd(r.markers->v_center_m_s);
+    const int n = int(r.markers->time_s.size());
+    if (c > 0.0) {
+      o.mfi = w / c;
+      o.mfi_sd = diagnosis::mfi_sampling_sd(w, sw, n, c, sc, n);
+    }
+  }
+  const auto& m = r.outcomes;
+  if (m.jammed) o.jammed = *m.jammed;
+  o.flow_rate_kg_s = m.flow_rate_kg_s;
+  o.flow_rate_sd_kg_s = m.flow_rate_sd_kg_s;
+  o.discharge_time_s = m.discharge_time_s;
+  o.discharge_time_sd_s = m.discharge_time_sd_s;
+  if (m.mfi) {
+    o.mfi = m.mfi;
+    o.mfi_sd = m.mfi_sd;
+  }
+  o.repeats = m.repeats;
+  return o;
+}
+
+std::string key_of(const diagnosis::Mismatch& m) { return m.channel + "/" + m.window; }
+
+/// The simulated mean of each located feature of `runs` against the recording.
+std::map<std::string, double> simulated_features(const Observation& measured,
+                                                 const std::vector<Observation>& runs,
+                                                 const diagnosis::LocateOptions& locate) {
+  std::map<std::string, double> f;
+  for (const auto& m : diagnosis::locate_mismatches(measured, runs, locate))
+    if (m.channel != "jam") f[key_of(m)] = m.simulated;
+  return f;
+}
+
+/// Runs the case at the given seeds into DIR/seed<k>, one after the other (each with the deck's
+/// threads or --threads), and reads them.
+class Runner {
+public:
+  Runner(const DiagnoseOptions& o, fs::path runs) : options_(o), runs_(std::move(runs)) {}
+
+  std::vector<Observation> run(const std::string& name, const CaseParameters& params) {
+    std::vector<Observation> out;
+    for (unsigned int k = 0; k < options_.seeds; ++k) {
+      const unsigned int seed = options_.first_seed + k;
+      CaseParameters p = params;
+      p.run.seed = seed;
+      p.as_parsed["Run"]["Seed"] = std::to_string(seed);
+      if (options_.threads > 0) p.run.threads = options_.threads;
+      p.output.snapshot_interval_s = 0.0;  // the diagnosis reads no particle snapshots
+      p.as_parsed["Output"]["Snapshot interval"] = "0";
+      p.output.checkpoint_interval_s = 0.0;
+      DemRunOptions run;
+      run.output_directory = runs_ / name / ("seed" + std::to_string(seed));
+      run.force = true;
+      run.command_line =
+          options_.command_line + " (diagnosis run " + name + ", seed " + std::to_string(seed) + ")";
+      run.case_file = p.source;
+      ++count_;
+      std::cout << "silo diagnose: run " << count_ << ": " << name << " seed " << seed << std::endl;
+      const auto start = std::chrono::steady_clock::now();
+      const int code = run_dem_case(p, run);
+      seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      if (code != 0)
+        throw std::runtime_error("silo diagnose: the run " + run.output_directory.string() +
+                                 " failed (exit " + std::to_string(code) + ")");
+      out.push_back(read_run(run.output_directory));
+    }
+    return out;
+  }
+  unsigned int count() const { return count_; }
+  double seconds() const { return seconds_; }
+
+private:
+  const DiagnoseOptions& options_;
+  fs::path runs_;
+  unsigned int count_ = 0;
+  double seconds_ = 0.0;
+};
+
+/// chi^2 of a set of runs against the recording over the explanation's features.
+double chi2_of(const diagnosis::FeatureSet& features, const std::map<std::string, double>& simulated) {
+  double chi2 = 0.0;
+  for (std::size_t i = 0; i < features.keys.size(); ++i) {
+    const auto it = simulated.find(features.keys[i]);
+    // A feature the runs do not have (they jammed): as far off as the recording is from zero.
+    const double sim = it != simulated.end() ? it->second : 0.0;
+    const double r = (features.measured[Eigen::Index(i)] - sim) / features.noise_sd[Eigen::Index(i)];
+    chi2 += r * r;
+  }
+  return chi2;
+}
+
+nlohmann::json fit_json(const diagnosis::ModelFit& f, const std::vector<Candidate>& cat, double bic_before) {
+  nlohmann::json j;
+  j["name"] = public_name(f.name);
+  j["kind"] = diagnosis::to_string(f.kind);
+  j["score"] = bic_before - f.bic;  // the BIC it gains over the baseline (higher: better)
+  j["chi2"] = f.chi2;
+  j["bic"] = f.bic;
+  j["plausible"] = f.plausible;
+  j["within_noise"] = f.within_noise;
+  // Each parameter by what it is ("liquid bridge volume, m3"): its value and 95 % interval.
+  nlohmann::json params = nlohmann::json::object();
+  for (std::size_t k = 0; k < f.parameters.size(); ++k) {
+    std::string what = f.parameters[k];
+    for (const auto& c : cat)
+      if (c.name == f.parameters[k]) what = c.parameter;
+    params[what] = {{"candidate", public_name(f.parameters[k])},
+                    {"value", f.values[k]},
+                    {"interval", {f.values[k] - f.half_interval[k], f.values[k] + f.half_interval[k]}}};
+  }
+  j["parameters"] = params;
+  return j;
+}
+
+std::string html_table_row(const std::vector<std::string>& cells) {
+  std::string row = "<tr>";
+  for (const auto& c : cells) row += "<td>" + html_escape(c) + "</td>";
+  return row + "</tr>\n";
+}
+
+/// Writes a recording folder's CSV files from an Observation.
+void write_recording_files(const fs::path& dir, const Observation& o, const std::optional<double>& mfi,
+                           const std::optional<double>& mfi_sd, bool jammed) {
+  write_atomically(dir / "load_cell.csv", [&](std::ostream& out) {
+    out << "# load cell under the orifice: mass on the cell against time since the gate "
+           "opened\ntime_s,mass_kg\n";
+    for (std::size_t i = 0; i < o.time_s.size(); ++i) out << o.time_s[i] << "," << o.mass_kg[i] << "\n";
+  });
+  write_atomically(dir / "wall_pressure.csv", [&](std::ostream& out) {
+    out << "# wall pressure sensors, time since the gate opened\ntime_s";
+    for (const auto& s : o.sensors) out << "," << s << "_Pa";
+    out << "\n";
+    for (std::size_t i = 0; i < o.pressure_time_s.size(); ++i) {
+      out << o.pressure_time_s[i];
+      for (const auto& p : o.pressure_Pa) out << "," << p[i];
+      out << "\n";
+    }
+  });
+  write_atomically(dir / "outcomes.csv", [&](std::ostream& out) {
+    out << "jammed,mfi,mfi_sd,repeats\n" << (jammed ? "yes" : "no") << ",";
+    if (mfi) out << *mfi;
+    out << ",";
+    if (mfi_sd) out << *mfi_sd;
+    out << ",1\n";
+  });
+}
+
+}  // namespace
+
+std::vector<std::string> diagnosis_catalogue_names() {
+  return {"cohesion", "load_cell", "pressure_sensor", "pp_friction", "pp_rolling_friction", "density"};
+}
+
+int run_diagnose(const DiagnoseOptions& options) {
+  // Everything that can fail on input fails before anything is written.
+  for (const auto& name : options.candidates) {
+    const auto names = diagnosis_catalogue_names();
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string known;
+      for (const auto& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw InputError("--candidates", 0, "",
+                       "'" + name + "' is not a candidate of the catalogue (" + known + ")");
+    }
+  }
+  diagnosis::Recording recording;
+  try {
+    recording = diagnosis::read_recording(options.recording, wall_sensor_names());
+  } catch (const diagnosis::RecordingError& e) {
+    throw InputError(e.file().string(), unsigned(e.line()),
+                     e.column() > 0 ? "column " + std::to_string(e.column()) : "", e.what());
+  }
+  fs::path case_file = options.case_file;
+  if (case_file.empty()) {
+    if (recording.condition.is_reference && !recording.condition.overrides_prm.empty() &&
+        recording.condition.overrides_prm.find("set ") != std::string::npos)
+      throw InputError(recording.condition.file.string(), 0, "",
+                       "a condition with overrides needs --case: give the model's deck");
+    case_file = recording.condition.case_file;
+  }
+  const CaseParameters base = parse_case_file(case_file.string());
+  const Observation measured = measured_observation(recording);
+  prepare_output_directory(options.output_directory, options.force);
+  const auto started = std::chrono::steady_clock::now();
+
+  std::vector<Candidate> all = catalogue(base);
+  std::vector<Candidate> cat;
+  for (const auto& c : all)
+    if (options.candidates.empty() || std::find(options.candidates.begin(), options.candidates.end(),
+                                                public_name(c.name)) != options.candidates.end())
+      cat.push_back(c);
+
+  Runner runner(options, options.output_directory / "runs");
+  diagnosis::LocateOptions locate;
+  // 1-2. The baseline and what it misses.
+  const std::vector<Observation> baseline = runner.run("baseline", base);
+  const std::vector<diagnosis::Mismatch> mismatches =
+      diagnosis::locate_mismatches(measured, baseline, locate);
+  bool significant = false;
+  diagnosis::FeatureSet features;
+  std::vector<double> measured_v, baseline_v, noise_v;
+  for (const auto& m : mismatches) {
+    significant = significant || m.significant;
+    // (a sensor that neither the rig nor the runs saw load has no noise: it tells nothing)
+    if (m.channel == "jam" || !(m.noise_sd > 0.0)) continue;
+    features.keys.push_back(key_of(m));
+    measured_v.push_back(m.measured);
+    baseline_v.push_back(m.simulated);
+    noise_v.push_back(m.noise_sd);
+  }
+  features.measured = Eigen::Map<Eigen::VectorXd>(measured_v.data(), Eigen::Index(measured_v.size()));
+  features.baseline = Eigen::Map<Eigen::VectorXd>(baseline_v.data(), Eigen::Index(baseline_v.size()));
+  features.noise_sd = Eigen::Map<Eigen::VectorXd>(noise_v.data(), Eigen::Index(noise_v.size()));
+  std::cout << "silo diagnose: " << mismatches.size() << " features located, "
+            << std::count_if(mismatches.begin(), mismatches.end(),
+                             [](const auto& m) { return m.significant; })
+            << " significant" << std::endl;
+  for (const auto& m : mismatches)
+    if (m.significant) std::cout << "silo diagnose:   " << m.description << std::endl;
+
+  // 3. The signatures: paired runs (the same seeds) at each candidate's probe.
+  const std::map<std::string, double> base_features = simulated_features(measured, baseline, locate);
+  std::vector<diagnosis::CandidateSignature> signatures;
+  std::map<std::string, std::vector<Observation>> probe_runs;
+  const bool nothing_to_explain = features.keys.empty() || !significant;
+  for (const auto& c : cat) {
+    if (nothing_to_explain) break;
+    std::vector<Observation> runs;
+    if (c.apply_to_observation) {
+      for (const auto& o : baseline) runs.push_back(c.apply_to_observation(o, c.probe));
+    } else {
+      CaseParameters p = base;
+      c.apply_to_case(p, c.probe);
+      runs = runner.run(c.name, p);
+    }
+    const auto probe = simulated_features(measured, runs, locate);
+    diagnosis::CandidateSignature s{
+        c.name,  c.kind, c.parameter, c.baseline,
+        c.probe, c.low,  c.high,      Eigen::VectorXd::Zero(Eigen::Index(features.keys.size()))};
+    for (std::size_t i = 0; i < features.keys.size(); ++i) {
+      const auto a = probe.find(features.keys[i]);
+      const auto b = base_features.find(features.keys[i]);
+      if (a != probe.end() && b != base_features.end()) s.shift[Eigen::Index(i)] = a->second - b->second;
+    }
+    signatures.push_back(std::move(s));
+    probe_runs[c.name] = std::move(runs);
+  }
+  diagnosis::Explanation linear;
+  if (nothing_to_explain) {
+    linear = diagnosis::decide(
+        features.measured.size()
+            ? (features.measured - features.baseline).cwiseQuotient(features.noise_sd).squaredNorm()
+            : 0.0,
+        std::size_t(features.keys.size()), significant, {}, {});
+  } else {
+    linear = diagnosis::explain(features, signatures, significant);
+  }
+
+  // 4. The fits: every instrument (cheap: its model on the baseline runs) and the best physics
+  // candidate (runs at trial values), from the linearised value.
+  std::vector<diagnosis::ModelFit> refitted;
+  std::map<std::string, std::vector<Observation>> fitted_runs;
+  bool physics_refitted = false;
+  for (const diagnosis::ModelFit& f : linear.candidates) {
+    const auto c = std::find_if(cat.begin(), cat.end(), [&](const Candidate& x) { return x.name == f.name; });
+    if (c == cat.end() || (c->kind == CandidateKind::physics && physics_refitted)) {
+      refitted.push_back(f);
+      continue;
+    }
+    std::vector<Observation> best_runs;
+    double best_chi2 = std::numeric_limits<double>::infinity();
+    auto objective = [&](const std::vector<double>& x) {
+      std::vector<Observation> runs;
+      if (c->apply_to_observation) {
+        for (const auto& o : baseline) runs.push_back(c->apply_to_observation(o, x[0]));
+      } else {
+        CaseParameters p = base;
+        c->apply_to_case(p, x[0]);
+        std::ostringstream name;
+        name << c->name << "_" << std::setprecision(6) << x[0];
+        runs = runner.run(name.str(), p);
+      }
+      const double chi2 = chi2_of(features, simulated_features(measured, runs, locate));
+      if (chi2 < best_chi2) {
+        best_chi2 = chi2;
+        best_runs = runs;
+      }
+      return chi2;
+    };
+    diagnosis::FitOptions fit;
+    fit.max_evaluations = c->kind == CandidateKind::physics ? options.fit_evaluations : 40;
+    const double start = std::clamp(f.values[0], c->low, c->high);
+    const auto result = diagnosis::minimise(objective, {start}, {c->low}, {c->high}, fit);
+    diagnosis::ModelFit g = f;
+    g.values = {result.parameters[0]};
+    g.chi2 = result.objective;
+    g.bic = diagnosis::bic(g.chi2, 1, std::size_t(features.keys.size()));
+    g.plausible = g.values[0] >= c->low && g.values[0] <= c->high &&
+                  std::abs(g.values[0] - c->baseline) > g.half_interval[0];
+    g.within_noise =
+        g.chi2 <= diagnosis::chi_square_quantile(0.99, std::max<std::size_t>(features.keys.size(), 2) - 1);
+    refitted.push_back(g);
+    fitted_runs[c->name] = best_runs;
+    if (c->kind == CandidateKind::physics) physics_refitted = true;
+    std::cout << "silo diagnose: fitted " << public_name(c->name) << " (" << c->parameter
+              << ") = " << number_text(g.values[0]) << ", chi2 " << number_text(g.chi2) << " (linearised "
+              << number_text(f.chi2) << "; " << result.evaluations << " evaluations, " << result.stop_reason
+              << ")" << std::endl;
+  }
+  // Of the per-sensor gains only the best stands as pressure_sensor.
+  {
+    std::vector<diagnosis::ModelFit> kept;
+    bool sensor_seen = false;
+    std::stable_sort(refitted.begin(), refitted.end(),
+                     [](const auto& a, const auto& b) { return a.bic < b.bic; });
+    for (auto& f : refitted) {
+      if (public_name(f.name) == "pressure_sensor") {
+        if (sensor_seen) continue;
+        sensor_seen = true;
+      }
+      kept.push_back(f);
+    }
+    refitted = std::move(kept);
+  }
+  const diagnosis::Explanation e = diagnosis::decide(linear.chi2_before, std::size_t(features.keys.size()),
+                                                     significant, refitted, linear.recalibration);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+
+  // 6. The outputs.
+  nlohmann::json j;
+  j["silo_version"] = std::string(version()) + " (commit " + git_commit() + ")";
+  j["command"] = options.command_line;
+  j["recording"] = fs::absolute(options.recording).string();
+  j["case"] = fs::absolute(case_file).string();
+  j["seeds"] = options.seeds;
+  j["verdict"] = e.verdict;
+  j["criterion"] =
+      "BIC = chi2 + k ln N over the located features, margin 10; fit within the noise: chi2 <= the 99 % "
+      "chi-square quantile";
+  j["mismatches"] = nlohmann::json::array();
+  for (const auto& m : mismatches)
+    j["mismatches"].push_back({{"channel", m.channel},
+                               {"window", m.window},
+                               {"measured", m.measured},
+                               {"simulated", m.simulated},
+                               {"simulated_sd", m.simulated_sd},
+                               {"noise_sd", m.noise_sd},
+                               {"z", m.z},
+                               {"significant", m.significant},
+                               {"unit", m.unit},
+                               {"description", m.description}});
+  j["candidates"] = nlohmann::json::array();
+  for (const auto& f : e.candidates) j["candidates"].push_back(fit_json(f, cat, e.bic_before));
+  if (!e.recalibration.name.empty()) j["recalibration"] = fit_json(e.recalibration, cat, e.bic_before);
+  j["accepted"] = nlohmann::json::array();
+  for (const auto& f : e.accepted) j["accepted"].push_back(fit_json(f, cat, e.bic_before));
+  j["recalibrate"] = e.recalibrate;
+  j["misfit_before"] = e.chi2_before;
+  j["misfit_after"] = e.chi2_after;
+  j["features"] = features.keys.size();
+  j["runs"] = runner.count();
+  j["run_seconds"] = runner.seconds();
+  j["wall_clock_s"] = seconds;
+  if (e.verdict == "unexplained") {
+    std::string where;
+    for (const auto& m : mismatches)
+      if (m.significant) where += (where.empty() ? "" : "; ") + m.description;
+    j["unexplained"] =
+        "unexplained mismatch in " + (where.empty() ? std::string("the misfit as a whole") : where);
+  }
+  write_atomically(options.output_directory / "diagnosis.json",
+                   [&](std::ostream& out) { out << j.dump(2) << "\n"; });
+  write_atomically(options.output_directory / "mismatches.csv", [&](std::ostream& out) {
+    out << "channel,window,measured,simulated,simulated_sd,noise_sd,z,significant,unit\n";
+    for (const auto& m : mismatches)
+      out << m.channel << "," << m.window << "," << m.measured << "," << m.simulated << "," << m.simulated_sd
+          << "," << m.noise_sd << "," << m.z << "," << (m.significant ? "yes" : "no") << "," << m.unit
+          << "\n";
+  });
+  write_atomically(options.output_directory / "candidates.csv", [&](std::ostream& out) {
+    out << "name,kind,parameter,value,half_interval_95,chi2,bic,score,plausible,within_noise\n";
+    auto row = [&](const diagnosis::ModelFit& f) {
+      for (std::size_t k = 0; k < f.parameters.size(); ++k)
+        out << public_name(f.name) << "," << diagnosis::to_string(f.kind) << "," << f.parameters[k] << ","
+            << f.values[k] << "," << f.half_interval[k] << "," << f.chi2 << "," << f.bic << ","
+            << e.bic_before - f.bic << "," << (f.plausible ? "yes" : "no") << ","
+            << (f.within_noise ? "yes" : "no") << "\n";
+    };
+    for (const auto& f : e.candidates) row(f);
+    if (!e.recalibration.name.empty()) row(e.recalibration);
+  });
+
+  // The page: the verdict, the mismatches, the ranking and the load cell before and after.
+  const fs::path report = options.output_directory / "report";
+  FigureDrawer drawer(report / "plots");
+  std::ostringstream profile;
+  profile << "# series,time_s,mass_kg\n";
+  auto add_series = [&](int series, const Observation& o) {
+    for (std::size_t i = 0; i < o.time_s.size(); ++i)
+      profile << series << "," << o.time_s[i] << "," << o.mass_kg[i] << "\n";
+    profile << "\n\n";
+  };
+  add_series(0, measured);
+  if (!baseline.empty()) add_series(1, baseline.front());
+  const auto after = e.accepted.empty() ? fitted_runs.end() : fitted_runs.find(e.accepted.front().name);
+  if (after != fitted_runs.end() && !after->second.empty()) add_series(2, after->second.front());
+  const Figure figure = drawer.draw(
+      "load_cell",
+      "The load cell: the recording, the baseline (seed " + std::to_string(options.first_seed) +
+          ") and, where a candidate is accepted, the fitted model",
+      profile.str(),
+      "set xlabel 'time since the gate opened, s'\nset ylabel 'discharged mass, kg'\nset key left top\n"
+      "plot data index 0 using 2:3 with lines lw 2 title 'recording', data index 1 using 2:3 with lines "
+      "title "
+      "'baseline'" +
+          std::string(after != fitted_runs.end() ? ", data index 2 using 2:3 with lines title 'fitted'"
+                                                 : ""));
+  std::ostringstream html;
+  html << "<!DOCTYPE html>\n<html><head><meta charset='utf-8'><title>silo "
+          "diagnose</title><style>body{font-family:"
+          "sans-serif;max-width:60em;margin:auto}table{border-collapse:collapse}td,th{border:1px solid "
+          "#999;padding:"
+          "2px 6px}</style></head><body>\n<h1>Diagnosis: "
+       << html_escape(e.verdict) << "</h1>\n<p>Recording "
+       << html_escape(fs::absolute(options.recording).string()) << ", case "
+       << html_escape(fs::absolute(case_file).string()) << ", " << options.seeds << " seeds, "
+       << runner.count() << " runs. Misfit chi2 " << number_text(e.chi2_before) << " before, "
+       << number_text(e.chi2_after) << " after, over " << features.keys.size() << " features.</p>\n";
+  if (j.contains("unexplained"))
+    html << "<p>" << html_escape(j["unexplained"].get<std::string>()) << "</p>\n";
+  html << "<h2>Mismatches</h2>\n<table><tr><th>channel</th><th>window</th><th>measured</th><th>simulated</"
+          "th><th>z</th>"
+          "<th>significant</th><th>in words</th></tr>\n";
+  for (const auto& m : mismatches)
+    html << html_table_row({m.channel, m.window, number_text(m.measured), number_text(m.simulated),
+                            number_text(m.z), m.significant ? "yes" : "no", m.description});
+  html << "</table>\n<h2>Candidates (best BIC "
+          "first)</h2>\n<table><tr><th>name</th><th>kind</th><th>value</th><th>chi2"
+          "</th><th>score (BIC gained)</th><th>plausible</th><th>within the noise</th></tr>\n";
+  for (const auto& f : e.candidates)
+    html << html_table_row({public_name(f.name), diagnosis::to_string(f.kind), number_text(f.values.front()),
+                            number_text(f.chi2), number_text(e.bic_before - f.bic),
+                            f.plausible ? "yes" : "no", f.within_noise ? "yes" : "no"});
+  if (!e.recalibration.name.empty()) {
+    std::string values;
+    for (std::size_t k = 0; k < e.recalibration.parameters.size(); ++k)
+      values += (values.empty() ? "" : ", ") + e.recalibration.parameters[k] + " " +
+                number_text(e.recalibration.values[k]);
+    html << html_table_row({"recalibrate", "recalibration", values, number_text(e.recalibration.chi2),
+                            number_text(e.bic_before - e.recalibration.bic),
+                            e.recalibration.plausible ? "yes" : "no",
+                            e.recalibration.within_noise ? "yes" : "no"});
+  }
+  html << "</table>\n" << figure_html(figure, "diagnosis") << "\n</body></html>\n";
+  write_atomically(report / "index.html", [&](std::ostream& out) { out << html.str(); });
+
+  std::cout << "silo diagnose: verdict " << e.verdict;
+  if (!e.accepted.empty())
+    std::cout << ": " << public_name(e.accepted.front().name) << " = "
+              << number_text(e.accepted.front().values.front());
+  if (!e.recalibrate.empty()) {
+    std::cout << ": re-tune";
+    for (const auto& r : e.recalibrate) std::cout << " " << r;
+  }
+  std::cout << " (chi2 " << number_text(e.chi2_before) << " -> " << number_text(e.chi2_after) << "; "
+            << runner.count() << " runs, " << number_text(seconds) << " s); wrote "
+            << (options.output_directory / "diagnosis.json").string() << " and report/index.html"
+            << std::endl;
+  return 0;
+}
+
+int run_conceal(const ConcealOptions& options) {
+  CaseParameters params = parse_case_file(options.case_file.string());
+  const std::vector<Candidate> cat = catalogue(params);
+  std::vector<std::pair<const Candidate*, double>> effects;
+  for (const auto& [name, value] : options.effects) {
+    const auto c = std::find_if(cat.begin(), cat.end(), [&](const Candidate& x) { return x.name == name; });
+    if (c == cat.end())
+      throw InputError("--effect", 0, "",
+                       "'" + name +
+                           "' is not a candidate (cohesion, load_cell, pressure_sensor:A..E, pp_friction, "
+                           "pp_rolling_friction, density)");
+    if (!(value >= c->low && value <= c->high) && c->kind != CandidateKind::recalibration)
+      throw InputError("--effect", 0, "",
+                       name + " = " + number_text(value) + " is outside its plausible range [" +
+                           number_text(c->low) + ", " + number_text(c->high) + "] (" + c->parameter + ")");
+    effects.emplace_back(&*c, value);
+  }
+  const fs::path run_dir = options.output_directory.string() + ".run";
+  const fs::path truth_file = options.output_directory.string() + ".truth.json";
+  prepare_output_directory(options.output_directory, options.force);
+  for (const auto& [c, value] : effects)
+    if (c->apply_to_case) c->apply_to_case(params, value);
+  params.integration.time_step_s *= options.time_step_factor;
+  record_entry(params, "Integration", "Time step", params.integration.time_step_s);
+  params.run.seed = options.seed;
+  if (options.threads > 0) params.run.threads = options.threads;
+  params.output.snapshot_interval_s = 0.0;
+  params.output.checkpoint_interval_s = 0.0;
+  DemRunOptions run;
+  run.output_directory = run_dir;
+  run.force = true;
+  run.command_line = options.command_line;
+  run.case_file = options.case_file.string();
+  const int code = run_dem_case(params, run);
+  if (code != 0) throw std::runtime_error("silo conceal: the run failed (exit " + std::to_string(code) + ")");
+  Observation o = read_run(run_dir);
+  for (const auto& [c, value] : effects)
+    if (c->apply_to_observation) o = c->apply_to_observation(o, value);
+  std::ifstream in(run_dir / "dem" / "summary.json");
+  nlohmann::json summary;
+  in >> summary;
+  std::optional<double> mfi = o.mfi, mfi_sd;
+  const double se = json_fields::num(summary, "mfi_standard_error");
+  if (std::isfinite(se) && se > 0.0) mfi_sd = se;
+  if (options.noise) {
+    std::mt19937_64 rng(options.noise_seed);
+    std::normal_distribution<double> unit(0.0, 1.0);
+    for (double& m : o.mass_kg) m += 0.001 * unit(rng);
+    for (auto& series : o.pressure_Pa)
+      for (double& p : series) p += (0.02 * std::abs(p) + 2.0) * unit(rng);
+    if (mfi && mfi_sd) mfi = *mfi + *mfi_sd * unit(rng);
+  }
+  fs::copy_file(options.case_file, options.output_directory / "case.prm",
+                fs::copy_options::overwrite_existing);
+  write_recording_files(options.output_directory, o, mfi, mfi_sd, o.jammed.value_or(false));
+  nlohmann::json truth;
+  truth["case"] = fs::absolute(options.case_file).string();
+  truth["seed"] = options.seed;
+  truth["time_step_s"] = params.integration.time_step_s;
+  truth["noise"] = options.noise;
+  truth["effects"] = nlohmann::json::array();
+  for (const auto& [c, value] : effects)
+    truth["effects"].push_back({{"name", public_name(c->name)},
+                                {"candidate", c->name},
+                                {"parameter", c->parameter},
+                                {"value", value},
+                                {"baseline_value", c->baseline}});
+  write_atomically(truth_file, [&](std::ostream& out) { out << truth.dump(2) << "\n"; });
+  std::cout << "silo conceal: wrote the recording " << options.output_directory.string() << " (its run in "
+            << run_dir.string() << ", the truth in " << truth_file.string() << ")" << std::endl;
+  return 0;
+}
+
+}  // namespace silo::app
