@@ -50,6 +50,9 @@ struct Candidate {
   std::function<void(CaseParameters&, double)> apply_to_case;
   /// Instruments: what the instrument at parameter value p reads of one run.
   std::function<Observation(const Observation&, double)> apply_to_observation;
+  /// A discrete model switch besides the value (rolling_model): one parameter more in the BIC, and
+  /// no "distinct from the baseline value" test of plausibility (the switch is the difference).
+  bool switches_model = false;
 };
 
 std::string number_text(double v) {
@@ -81,6 +84,24 @@ std::vector<Candidate> catalogue(const CaseParameters& base) {
                  record_entry(p, "Particle-particle", "Liquid bridge volume", std::max(v, 0.0));
                },
                nullptr});
+  // Shape: a sphere baseline's beans elongated by e = L / W - 1 into the three-sphere bean
+  // (shape.hpp) at the same geometric-mean diameter, L W T = d^3 with W = T: L = d (1 + e)^(2/3),
+  // W = d (1 + e)^(-1/3). e = 0 is the sphere itself (not three coincident spheres, which would
+  // triple every contact). Soybeans swell to L / W of about 1.1-1.4; plausible up to 1.
+  if (base.bean.shape == "sphere")
+    c.push_back({"shape", CandidateKind::physics, "elongation L/W - 1 of the three-sphere bean", 0.0, 0.25,
+                 0.0, 1.0,
+                 [d](CaseParameters& p, double e) {
+                   if (!(e > 1e-3)) return;  // below a micrometre of elongation: the sphere
+                   p.bean.shape = "clump";
+                   p.bean.length_m = d * std::pow(1.0 + e, 2.0 / 3.0);
+                   p.bean.width_m = p.bean.thickness_m = d * std::pow(1.0 + e, -1.0 / 3.0);
+                   p.as_parsed["Bean"]["Shape"] = "clump";
+                   record_entry(p, "Bean", "Length", p.bean.length_m);
+                   record_entry(p, "Bean", "Width", p.bean.width_m);
+                   record_entry(p, "Bean", "Thickness", p.bean.thickness_m);
+                 },
+                 nullptr});
   // The load cell: the box below the orifice at a drop height h (the stream's fall time and impact).
   c.push_back({"load_cell", CandidateKind::instrument, "drop height of the stream onto the load cell, m", 0.0,
                0.2, 0.0, 2.0, nullptr, [](const Observation& o, double h) {
@@ -123,6 +144,23 @@ std::vector<Candidate> catalogue(const CaseParameters& base) {
                  record_entry(p, "Particle-particle", "Rolling friction", std::max(v, 0.0));
                },
                nullptr});
+  // The rolling resistance model type: the other of type A (constant torque) and type C (elastic-
+  // plastic spring-dashpot, rolling_resistance.hpp), its mu_r refitted (a mu_r fitted to one model
+  // does not carry to the other). A discrete switch: its parameter is the mu_r under the other
+  // model, probed at the baseline's; it does not reduce to the baseline at any value, so its BIC
+  // counts the switch as one parameter more than the value.
+  if (base.contact_model.rolling_resistance != "none") {
+    const std::string other = base.contact_model.rolling_resistance == "type A" ? "type C" : "type A";
+    c.push_back({"rolling_model", CandidateKind::physics, "rolling friction mu_r under " + other, mu_r,
+                 mu_r > 0.0 ? mu_r : 0.02, 0.0, 1.0,
+                 [other](CaseParameters& p, double v) {
+                   p.contact_model.rolling_resistance = other;
+                   p.as_parsed["Contact model"]["Rolling resistance"] = other;
+                   p.particle_particle.rolling_friction = std::max(v, 0.0);
+                   record_entry(p, "Particle-particle", "Rolling friction", std::max(v, 0.0));
+                 },
+                 nullptr, true});
+  }
   const double rho = base.bean.density_kg_m3;
   c.push_back({"density", CandidateKind::recalibration, "bean density, kg/m3", rho, 1.05 * rho, 0.5 * rho,
                1.5 * rho,
@@ -337,7 +375,8 @@ void write_recording_files(const fs::path& dir, const Observation& o, const std:
 }  // namespace
 
 std::vector<std::string> diagnosis_catalogue_names() {
-  return {"cohesion", "load_cell", "pressure_sensor", "pp_friction", "pp_rolling_friction", "density"};
+  return {"cohesion",        "shape",       "rolling_model",       "load_cell",
+          "pressure_sensor", "pp_friction", "pp_rolling_friction", "density"};
 }
 
 int run_diagnose(const DiagnoseOptions& options) {
@@ -452,7 +491,10 @@ int run_diagnose(const DiagnoseOptions& options) {
   for (const diagnosis::ModelFit& f : linear.candidates) {
     const auto c = std::find_if(cat.begin(), cat.end(), [&](const Candidate& x) { return x.name == f.name; });
     if (c == cat.end() || (c->kind == CandidateKind::physics && physics_refitted)) {
-      refitted.push_back(f);
+      diagnosis::ModelFit g = f;
+      if (c != cat.end() && c->switches_model)
+        g.bic = diagnosis::bic(g.chi2, 2, std::size_t(features.keys.size()));
+      refitted.push_back(g);
       continue;
     }
     std::vector<Observation> best_runs;
@@ -482,9 +524,9 @@ int run_diagnose(const DiagnoseOptions& options) {
     diagnosis::ModelFit g = f;
     g.values = {result.parameters[0]};
     g.chi2 = result.objective;
-    g.bic = diagnosis::bic(g.chi2, 1, std::size_t(features.keys.size()));
+    g.bic = diagnosis::bic(g.chi2, c->switches_model ? 2 : 1, std::size_t(features.keys.size()));
     g.plausible = g.values[0] >= c->low && g.values[0] <= c->high &&
-                  std::abs(g.values[0] - c->baseline) > g.half_interval[0];
+                  (c->switches_model || std::abs(g.values[0] - c->baseline) > g.half_interval[0]);
     g.within_noise =
         g.chi2 <= diagnosis::chi_square_quantile(0.99, std::max<std::size_t>(features.keys.size(), 2) - 1);
     refitted.push_back(g);
@@ -664,10 +706,12 @@ int run_conceal(const ConcealOptions& options) {
   for (const auto& [name, value] : options.effects) {
     const auto c = std::find_if(cat.begin(), cat.end(), [&](const Candidate& x) { return x.name == name; });
     if (c == cat.end())
-      throw InputError("--effect", 0, "",
-                       "'" + name +
-                           "' is not a candidate (cohesion, load_cell, pressure_sensor:A..E, pp_friction, "
-                           "pp_rolling_friction, density)");
+      throw InputError(
+          "--effect", 0, "",
+          "'" + name +
+              "' is not a candidate (cohesion, shape, rolling_model, load_cell, pressure_sensor:A..E, "
+              "pp_friction, "
+              "pp_rolling_friction, density)");
     if (!(value >= c->low && value <= c->high) && c->kind != CandidateKind::recalibration)
       throw InputError("--effect", 0, "",
                        name + " = " + number_text(value) + " is outside its plausible range [" +
