@@ -32,3 +32,12 @@ target_compile_definitions(test_validate PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:
 add_dependencies(test_validate silo)
 gtest_discover_tests(test_validate DISCOVERY_TIMEOUT 60 PROPERTIES LABELS validate TIMEOUT 1200
   ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+
+# `silo conceal` and `silo diagnose` on the quick 200-bean case (about a minute on 2 cores), label
+# `diagnose`.
+add_executable(test_diagnose test_diagnose.cpp)
+target_link_libraries(test_diagnose PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json silo_warnings)
+target_compile_definitions(test_diagnose PRIVATE SILO_EXECUTABLE="$<TARGET_FILE:silo>" SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(test_diagnose silo)
+gtest_discover_tests(test_diagnose DISCOVERY_TIMEOUT 60 PROPERTIES LABELS diagnose TIMEOUT 600
+  ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
