@@ -103,10 +103,18 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
                       {params.particle_wall.restitution, params.particle_wall.friction,
                        params.particle_wall.rolling_friction});
 
-  model.bean_shape = sim.add_shape(
-      bean.shape == "clump" ? dem::make_three_sphere_bean(bean.length_m, bean.width_m, bean.thickness_m,
-                                                          bean.density_kg_m3, m_bean)
-                            : dem::make_sphere_shape(bean.diameter_m, bean.density_kg_m3, m_bean, "soybean"));
+  // The bean at size factor f (every dimension scaled): the size distribution's classes.
+  const auto bean_at = [&](double f) {
+    return bean.shape == "clump"
+               ? dem::make_three_sphere_bean(f * bean.length_m, f * bean.width_m, f * bean.thickness_m,
+                                             bean.density_kg_m3, m_bean)
+               : dem::make_sphere_shape(f * bean.diameter_m, bean.density_kg_m3, m_bean, "soybean");
+  };
+  // (no spread: one class of factor 1, the bean itself; the middle class is the mean-size bean)
+  const std::vector<double> factors =
+      dem::size_class_factors(bean.size_spread, bean.size_spread > 0.0 ? 5 : 1);
+  for (const double f : factors) model.bean_shapes.push_back(sim.add_shape(bean_at(f)));
+  model.bean_shape = model.bean_shapes[model.bean_shapes.size() / 2];
   model.silo_wall = sim.add_wall(dem::TriangleMeshWall("silo wall", silo_wall_surface, m_wall));
   model.gate_wall =
       sim.add_wall(dem::TriangleMeshWall("gate", geometry::generate_gate_mesh(geo, 0.0), m_wall));
@@ -114,7 +122,8 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
   // The procedure.
   const auto& proc = params.procedure;
   auto& p = model.procedure;
-  const double bounding = sim.shape(model.bean_shape).bounding_radius_m;
+  double bounding = 0.0;  // the largest class's
+  for (const int k : model.bean_shapes) bounding = std::max(bounding, sim.shape(k).bounding_radius_m);
   p.fill.region.radius_m = std::max(0.0, geo.barrel_radius_m() - bounding - 0.001);
   p.fill.region.z_min_m = geo.top_z_m() + bounding;
   p.fill.region.z_max_m = geo.top_z_m() + bounding + 0.05;
@@ -365,7 +374,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     split(0.0, geo.transition_z_m(), false);
     split(geo.transition_z_m(), geo.top_z_m(), true);
   }
-  dem::SiloDischarge procedure(sim, model.procedure, model.bean_shape, model.gate_wall);
+  dem::SiloDischarge procedure(sim, model.procedure, model.bean_shapes, model.gate_wall);
 
   // A resumed run reads the whole checkpoint (what the output files held, the driver's clocks, the
   // DEM system, the procedure, the instruments) before it touches a file, so that a checkpoint that

@@ -337,6 +337,10 @@ void declare_parameters(Schema& s, const BeanParameters& d) {
   s.real("Poisson's ratio", d.poisson_ratio, -1.0, 0.5, "-",
          "Poisson's ratio of a bean, dimensionless, strictly between -1 and 0.5 (study, 12 %: "
          "0.138).");
+  s.real("Size spread", d.size_spread, 0.0, 0.3, "-",
+         "Relative standard deviation of the bean size, dimensionless: the beans are drawn from five "
+         "equally likely size classes, every dimension scaled by 1 + s z_k / z_rms (z_k the normal "
+         "quantiles), of mean 1 and sd exactly s. 0: one size.");
   s.leave();
 }
 
@@ -351,6 +355,7 @@ void parse_parameters(const ParameterHandler& prm, BeanParameters& p) {
   p.density_kg_m3 = prm.get_double(path, "Density");
   p.youngs_modulus_Pa = prm.get_double(path, "Young's modulus");
   p.poisson_ratio = prm.get_double(path, "Poisson's ratio");
+  p.size_spread = prm.get_double(path, "Size spread");
 }
 
 void declare_parameters(Schema& s, const WallMaterialParameters& d) {

@@ -3,12 +3,18 @@
 #include "silo/dem/checkpoint.hpp"
 #include "silo/dem/random.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
 namespace silo::dem {
 
-RainInserter::RainInserter(RainInsertionSettings settings, int shape) : settings_(settings), shape_(shape) {
+RainInserter::RainInserter(RainInsertionSettings settings, int shape)
+    : RainInserter(settings, std::vector<int>{shape}) {}
+
+RainInserter::RainInserter(RainInsertionSettings settings, std::vector<int> shapes)
+    : settings_(settings), shapes_(std::move(shapes)) {
+  if (shapes_.empty()) throw std::invalid_argument("insertion needs at least one shape");
   if (!(settings_.rate_per_s > 0.0)) throw std::invalid_argument("insertion rate must be positive");
   if (settings_.target_count == 0 && !(settings_.target_mass_kg > 0.0)) {
     throw std::invalid_argument("insertion needs a target count or a target mass");
@@ -23,14 +29,19 @@ std::uint64_t RainInserter::target_count(double body_mass_kg) const {
   return static_cast<std::uint64_t>(std::ceil(settings_.target_mass_kg / body_mass_kg - 1e-9));
 }
 
+double RainInserter::mean_body_mass_kg(const Simulation& sim) const {
+  double sum = 0.0;
+  for (const int k : shapes_) sum += sim.shape(k).mass_kg;
+  return sum / double(shapes_.size());
+}
+
 bool RainInserter::done() const {
   if (body_mass_kg_ <= 0.0) return false;
   return inserted_ >= target_count(body_mass_kg_);
 }
 
 std::size_t RainInserter::insert_due(Simulation& sim) {
-  const BodyShape& shape = sim.shape(shape_);
-  body_mass_kg_ = shape.mass_kg;
+  body_mass_kg_ = mean_body_mass_kg(sim);
   if (start_time_s_ < 0.0) start_time_s_ = sim.time_s();
   const std::uint64_t target = target_count(body_mass_kg_);
   const auto due = std::min<std::uint64_t>(
@@ -40,6 +51,14 @@ std::size_t RainInserter::insert_due(Simulation& sim) {
   std::size_t added = 0;
   const InsertionRegion& region = settings_.region;
   while (inserted_ < due) {
+    // The body's class, from a stream of its own (one shape: no draw at all).
+    int shape_index = shapes_.front();
+    if (shapes_.size() > 1) {
+      RandomStream draw(settings_.seed ^ 0x51ce5c1a55e5ull, splitmix64(sim.next_body_id()));
+      const auto k = std::min(shapes_.size() - 1, std::size_t(draw.uniform() * double(shapes_.size())));
+      shape_index = shapes_[k];
+    }
+    const BodyShape& shape = sim.shape(shape_index);
     bool placed = false;
     for (int attempt = 0; attempt < settings_.attempts_per_body && !placed; ++attempt) {
       // The body's own stream: keyed by the global id it will carry (and the attempt), not by a
@@ -67,21 +86,22 @@ std::size_t RainInserter::insert_due(Simulation& sim) {
         }
       }
       if (!free) continue;
-      sim.add_body(shape_, centre, q, settings_.initial_velocity_m_s);
+      sim.add_body(shape_index, centre, q, settings_.initial_velocity_m_s);
       attempts_for_body_ = 0;
       placed = true;
     }
     if (!placed) break;  // the region is crowded: try again next step, once the bodies have fallen
     ++inserted_;
     ++added;
-    inserted_mass_kg_ += body_mass_kg_;
+    inserted_mass_kg_ += shape.mass_kg;
   }
   return added;
 }
 
 void RainInserter::save_state(CheckpointWriter& out) const {
   out.section("rain insertion");
-  out.value(shape_);
+  out.value(static_cast<std::uint64_t>(shapes_.size()));
+  for (const int k : shapes_) out.value(k);
   out.value(start_time_s_);
   out.value(inserted_);
   out.value(inserted_mass_kg_);
@@ -92,7 +112,10 @@ void RainInserter::save_state(CheckpointWriter& out) const {
 
 void RainInserter::load_state(CheckpointReader& in) {
   in.section("rain insertion");
-  in.expect(in.value<int>() == shape_, "the checkpoint inserts another particle shape");
+  in.expect(in.value<std::uint64_t>() == shapes_.size(),
+            "the checkpoint inserts another number of bean sizes");
+  for (const int k : shapes_)
+    in.expect(in.value<int>() == k, "the checkpoint inserts another particle shape");
   in.value(start_time_s_);
   in.value(inserted_);
   in.value(inserted_mass_kg_);

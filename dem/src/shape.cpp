@@ -177,4 +177,35 @@ BodyShape make_three_sphere_bean(double length_m, double width_m, double thickne
                           material, "three-sphere bean");
 }
 
+std::vector<double> size_class_factors(double relative_sd, int classes) {
+  if (!(relative_sd >= 0.0 && relative_sd <= 0.3))
+    throw std::invalid_argument("size distribution: the relative sd must lie in [0, 0.3]");
+  if (classes < 1 || classes % 2 == 0)
+    throw std::invalid_argument("size distribution: the number of classes must be odd and positive");
+  // The standard normal quantile of p, by bisection on Phi(z) = erfc(-z / sqrt 2) / 2 (to 1e-12:
+  // a handful of classes, once per run).
+  auto quantile = [](double p) {
+    double lo = -10.0, hi = 10.0;
+    while (hi - lo > 1e-12) {
+      const double mid = 0.5 * (lo + hi);
+      (0.5 * std::erfc(-mid / std::sqrt(2.0)) < p ? lo : hi) = mid;
+    }
+    return 0.5 * (lo + hi);
+  };
+  std::vector<double> z(static_cast<std::size_t>(classes));
+  double sum_sq = 0.0;
+  for (int k = 0; k < classes; ++k) {
+    z[std::size_t(k)] = k == classes / 2 ? 0.0 : quantile((k + 0.5) / classes);  // symmetric: mean 0
+    sum_sq += z[std::size_t(k)] * z[std::size_t(k)];
+  }
+  const double z_rms = classes > 1 ? std::sqrt(sum_sq / classes) : 1.0;
+  std::vector<double> factors;
+  for (int k = 0; k < classes; ++k) factors.push_back(1.0 + relative_sd * z[std::size_t(k)] / z_rms);
+  // Symmetric pairs cancel only to round-off: make the mean exactly 1.
+  if (classes > 1)
+    for (int k = 0; k < classes / 2; ++k)
+      factors[std::size_t(classes - 1 - k)] = 2.0 - factors[std::size_t(k)];
+  return factors;
+}
+
 }  // namespace silo::dem

@@ -52,12 +52,15 @@ double steady_flow_rate(const std::vector<LoadCellSample>& samples, double total
 
 SiloDischarge::SiloDischarge(Simulation& sim, SiloDischargeSettings settings, int bean_shape, int gate_wall,
                              int gate_plane)
+    : SiloDischarge(sim, std::move(settings), std::vector<int>{bean_shape}, gate_wall, gate_plane) {}
+
+SiloDischarge::SiloDischarge(Simulation& sim, SiloDischargeSettings settings, std::vector<int> bean_shapes,
+                             int gate_wall, int gate_plane)
     : sim_(sim),
       settings_(std::move(settings)),
-      bean_shape_(bean_shape),
       gate_wall_(gate_wall),
       gate_plane_(gate_plane),
-      inserter_(settings_.fill, bean_shape) {
+      inserter_(settings_.fill, std::move(bean_shapes)) {
   if (!(settings_.load_cell_interval_s > 0.0))
     throw std::invalid_argument("load cell interval must be positive");
 }
@@ -171,7 +174,7 @@ SiloDischargeResult SiloDischarge::run(const Observers& obs) {
   if (!started_) {
     started_ = true;
     next_snapshot_s_ = sim_.time_s();
-    target_count_ = inserter_.target_count(sim_.shape(bean_shape_).mass_kg);
+    target_count_ = inserter_.target_count(inserter_.mean_body_mass_kg(sim_));
     phase_change(DischargePhase::fill);
   }
   if (phase_ == DischargePhase::fill) {

@@ -38,7 +38,8 @@ dem::SurfaceTriangulation wall_surface(const CaseParameters& params);
 struct SiloDemModel {
   std::unique_ptr<dem::Simulation> simulation;
   geometry::SiloGeometry geometry;
-  int bean_shape = -1;
+  int bean_shape = -1;           ///< the mean-size bean (the only shape without a size spread)
+  std::vector<int> bean_shapes;  ///< every size class's shape, the fill's (dem/shape.hpp)
   int silo_wall = -1;
   int gate_wall = -1;
   dem::SiloDischargeSettings procedure;

@@ -74,6 +74,7 @@ struct BeanParameters {                 // subsection Bean
   double density_kg_m3 = 1200.0;        // Density (not measured by the study: assumed)
   double youngs_modulus_Pa = 2.9329e9;  // Young's modulus (measured)
   double poisson_ratio = 0.138;         // Poisson's ratio, in (-1, 0.5)
+  double size_spread = 0.0;             // Size spread: relative sd of the size, five classes
 };
 
 struct WallMaterialParameters {      // subsection Wall material

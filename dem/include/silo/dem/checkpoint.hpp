@@ -44,8 +44,8 @@ class CheckpointWriter {
 public:
   // 2: wall contacts stored compact; 3: pair loads stored in the reverse index's order; 4: contact
   // history per part; 5: the marker layer's result holds the classes' spreads; 6: the pairs' capillary
-  // bridges
-  static constexpr std::uint32_t format_version = 6;
+  // bridges; 7: the fill's list of shapes (a size distribution's classes)
+  static constexpr std::uint32_t format_version = 7;
 
   /// Writes the magic word and the format version.
   explicit CheckpointWriter(std::ostream& out);

@@ -7,6 +7,7 @@
 #include "silo/dem/simulation.hpp"
 
 #include <cstdint>
+#include <vector>
 
 namespace silo::dem {
 
@@ -31,6 +32,11 @@ struct RainInsertionSettings {
 class RainInserter {
 public:
   RainInserter(RainInsertionSettings settings, int shape);
+  /// Several shapes (a size distribution's classes), each body one of them with equal probability,
+  /// drawn from its own stream keyed by the seed and its id (not by the placement attempt, so a body
+  /// keeps its class while it waits for room). One shape draws nothing: the fill is the same as
+  /// with the single-shape constructor.
+  RainInserter(RainInsertionSettings settings, std::vector<int> shapes);
 
   /// Inserts the bodies that are due at the simulation's current time; returns how many.
   std::size_t insert_due(Simulation& sim);
@@ -41,6 +47,9 @@ public:
   std::uint64_t attempts() const { return attempt_; }
   /// The count the target amounts to for bodies of mass `body_mass_kg`.
   std::uint64_t target_count(double body_mass_kg) const;
+  /// The mean mass of a body over the shapes (the classes are equally likely).
+  double mean_body_mass_kg(const Simulation& sim) const;
+  const std::vector<int>& shapes() const { return shapes_; }
 
   /// The counters (checkpoint.hpp); the settings are the set-up.
   void save_state(CheckpointWriter& out) const;
@@ -48,7 +57,7 @@ public:
 
 private:
   RainInsertionSettings settings_;
-  int shape_;
+  std::vector<int> shapes_;
   double start_time_s_ = -1.0;
   std::uint64_t inserted_ = 0;
   double inserted_mass_kg_ = 0.0;

@@ -64,4 +64,11 @@ BodyShape make_clump_shape(const std::vector<ClumpSphere>& spheres, double densi
 BodyShape make_three_sphere_bean(double length_m, double width_m, double thickness_m, double density_kg_m3,
                                  int material);
 
+/// The size factors of a size distribution's `classes` equally likely classes: 1 + s z_k / z_rms,
+/// z_k the standard normal quantiles at (k + 1/2) / classes and z_rms their root mean square, so
+/// that the classes' mean factor is exactly 1 and their standard deviation exactly s (the relative
+/// sd of the bean size). Requires 0 <= s <= 0.3 (the smallest class stays above half the mean) and
+/// an odd number of classes >= 1; s = 0 gives `classes` factors of 1.
+std::vector<double> size_class_factors(double relative_sd, int classes = 5);
+
 }  // namespace silo::dem

@@ -102,6 +102,9 @@ public:
   /// the orifice is closed by a plane `gate_plane`).
   SiloDischarge(Simulation& sim, SiloDischargeSettings settings, int bean_shape, int gate_wall,
                 int gate_plane = -1);
+  /// A fill of several bean shapes (the classes of a size distribution, insertion.hpp).
+  SiloDischarge(Simulation& sim, SiloDischargeSettings settings, std::vector<int> bean_shapes, int gate_wall,
+                int gate_plane = -1);
 
   /// Runs the procedure from where it stands: from the start, or from the step after the one
   /// at which a checkpoint was saved (load_state), until the silo is empty, jammed, at the time
@@ -127,7 +130,6 @@ private:
 
   Simulation& sim_;
   SiloDischargeSettings settings_;
-  int bean_shape_;
   int gate_wall_, gate_plane_;
   double removed_mass_kg_ = 0.0;
   std::uint64_t removed_count_ = 0;
