@@ -36,14 +36,6 @@ double mean(const std::vector<double>& v) {
   return std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
 }
 
-double sample_sd(const std::vector<double>& v) {
-  if (v.size() < 2) return 0.0;
-  const double m = mean(v);
-  double s = 0.0;
-  for (double x : v) s += (x - m) * (x - m);
-  return std::sqrt(s / double(v.size() - 1));
-}
-
 /// A feature of one discharge with the sd of its own measurement noise (0 for a simulation).
 struct Feature {
   double value = 0.0;
@@ -309,6 +301,14 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
       mean_windows.push_back({w.name, b / n, e / n});
     }
   const Features rig = features_of(measured, options.hopper_mass_fraction, mean_windows);
+  // The other groups' features, for the pooled scatter (LocateOptions::scatter_groups).
+  std::vector<std::vector<Features>> group_features;
+  for (const auto& group : options.scatter_groups) {
+    std::vector<Features> g;
+    for (const auto& s : group)
+      if (!s.jammed.value_or(false)) g.push_back(features_of(s, options.hopper_mass_fraction, {}));
+    group_features.push_back(std::move(g));
+  }
 
   for (const auto& [key, feature] : rig) {
     std::vector<double> values;
@@ -316,7 +316,20 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
       if (const auto it = f.find(key); it != f.end()) values.push_back(it->second.value);
     if (values.empty()) continue;
     const double n = double(values.size());
-    const double sim_mean = mean(values), sim_sd = sample_sd(values);
+    const double sim_mean = mean(values);
+    // The seeds' sd: pooled over the runs and the other groups, with its degrees of freedom.
+    double sum_sq = 0.0, seed_dof = n - 1.0;
+    for (const double v : values) sum_sq += (v - sim_mean) * (v - sim_mean);
+    for (const auto& g : group_features) {
+      std::vector<double> gv;
+      for (const auto& f : g)
+        if (const auto it = f.find(key); it != f.end()) gv.push_back(it->second.value);
+      if (gv.size() < 2) continue;
+      const double gm = mean(gv);
+      for (const double v : gv) sum_sq += (v - gm) * (v - gm);
+      seed_dof += double(gv.size()) - 1.0;
+    }
+    const double sim_sd = seed_dof > 0.0 ? std::sqrt(sum_sq / seed_dof) : 0.0;
     // The seeds' scatter stands for one discharge's; the rig's own reported scatter replaces it
     // for the rig's side when it has one (Feature::reported_sd, already divided by sqrt R).
     double variance = sim_sd * sim_sd / n + feature.noise_sd * feature.noise_sd;
@@ -333,9 +346,11 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
     m.simulated_sd = sim_sd;
     const double t = noise > 0.0 ? (feature.value - sim_mean) / noise : 0.0;
     m.z = t;
+    m.t = t;
     m.noise_sd = noise;
-    if (seeds_share > 0.0 && n >= 2.0) {
-      const double dof = variance * variance * (n - 1.0) / (seeds_share * seeds_share);
+    if (seeds_share > 0.0 && seed_dof >= 1.0) {
+      const double dof = variance * variance * seed_dof / (seeds_share * seeds_share);
+      m.degrees_of_freedom = dof;
       auto z_of = [&](double tt) {
         return std::min(normal_quantile_upper(std::max(student_t_upper(std::abs(tt), dof), 1e-300)), 37.0);
       };

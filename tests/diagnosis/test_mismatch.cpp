@@ -105,7 +105,9 @@ TEST(LocateMismatches, FindsNothingWhereTheRigIsAnotherSeedOfTheSameModel) {
   d.pressure_noise_Pa = 30.0;
   const auto sims = seeds(d, 4, 10);
   const auto rig = seeds(d, 1, 50).front();
-  const auto ms = locate_mismatches(rig, sims, {3.0, 0.02, 0.05, 0.2});
+  LocateOptions options;
+  options.hopper_mass_fraction = 0.2;
+  const auto ms = locate_mismatches(rig, sims, options);
   EXPECT_GE(ms.size(), 20u);  // flow rate and five sensors in four windows, time, jam
   EXPECT_EQ(significant_count(ms), 0) << ms.front().description;
 }
@@ -223,4 +225,37 @@ TEST(LocateMismatches, ThreeSeedsWeighADifferenceAsStudentsTNotAsANormalZ) {
   EXPECT_NEAR(m->z, normal_quantile_upper(student_t_upper(3.6, 2.0)), 1e-9);
   EXPECT_LT(m->z, 2.1);
   EXPECT_FALSE(m->significant);
+}
+
+TEST(LocateMismatches, PairedRunsPoolTheirScatterIntoTheSeedsDegreesOfFreedom) {
+  // The same rig and seeds as above, and five more groups of three runs at other parameter values
+  // (other means, the same scatter): the seeds' sd now has 2 + 5 x 2 = 12 degrees of freedom, so
+  // the same difference of t = 3.6 weighs as t with 12, a much rarer tail (z above 2.8).
+  std::vector<Observation> sims(3);
+  const double values[3] = {0.99, 1.0, 1.01};
+  for (int i = 0; i < 3; ++i) sims[std::size_t(i)].flow_rate_kg_s = values[i];
+  const double sd = 0.01, noise = sd * std::sqrt(1.0 + 1.0 / 3.0);
+  Observation rig;
+  rig.flow_rate_kg_s = 1.0 + 3.6 * noise;
+  LocateOptions options;
+  for (int g = 0; g < 5; ++g) {
+    std::vector<Observation> group(3);
+    for (int i = 0; i < 3; ++i) group[std::size_t(i)].flow_rate_kg_s = 0.8 + 0.1 * g + values[i] - 1.0;
+    options.scatter_groups.push_back(group);
+  }
+  const Mismatch* m = find(locate_mismatches(rig, sims, options), "flow_rate", "steady");
+  ASSERT_NE(m, nullptr);
+  EXPECT_NEAR(m->degrees_of_freedom, 12.0, 1e-9);
+  EXPECT_NEAR(m->t, 3.6, 1e-9);
+  EXPECT_NEAR(m->z, normal_quantile_upper(student_t_upper(3.6, 12.0)), 1e-9);
+  EXPECT_GT(m->z, 2.8);
+  // The groups' means do not enter: the simulated value is the runs' own.
+  EXPECT_NEAR(m->simulated, 1.0, 1e-12);
+  // A group whose scatter is larger widens the seeds' sd (pooled, not replaced).
+  options.scatter_groups.push_back({sims[0], sims[2]});
+  options.scatter_groups.back()[0].flow_rate_kg_s = 0.9;
+  options.scatter_groups.back()[1].flow_rate_kg_s = 1.1;
+  const Mismatch* wide = find(locate_mismatches(rig, sims, options), "flow_rate", "steady");
+  ASSERT_NE(wide, nullptr);
+  EXPECT_GT(wide->simulated_sd, 2.0 * sd);
 }

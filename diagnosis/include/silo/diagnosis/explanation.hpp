@@ -65,6 +65,10 @@ struct ModelFit {
   std::vector<std::string> parameters;  ///< the candidates' names whose parameters it fits
   std::vector<double> values;           ///< the fitted parameter values
   std::vector<double> half_interval;    ///< 1.96 sd of each (the linearised 95 % interval)
+  /// A refitted model's 95 % interval where it was found from the misfit itself (the profile
+  /// chi^2 <= min + 3.84, or the parabola through the fit's evaluations): may be asymmetric.
+  /// Empty: value -+ half_interval.
+  std::vector<double> interval_low, interval_high;
   std::vector<bool> clear_of_baseline;  ///< each value's interval excludes the baseline value
   double chi2 = 0.0;
   double bic = 0.0;

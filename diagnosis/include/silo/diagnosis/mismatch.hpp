@@ -59,6 +59,11 @@ struct LocateOptions {
   /// The hopper's share of the charge (the barrel-empty window sits at 1 - this discharged);
   /// no barrel-empty window when absent.
   std::optional<double> hopper_mass_fraction;
+  /// More runs of the same seeds at other parameter values (a diagnosis's paired runs): each
+  /// group's scatter about its own mean is pooled with the runs' (the seeds' variance is taken to
+  /// be the same at nearby parameter values), so that the seeds' sd is known to sum (n_g - 1)
+  /// degrees of freedom, not n - 1. Groups with a different seed count are welcome.
+  std::vector<std::vector<Observation>> scatter_groups;
 };
 
 /// One located difference. `channel`: flow_rate, discharge_time, wall_pressure_<S>, mfi, jam;
@@ -68,10 +73,12 @@ struct Mismatch {
   std::string window;
   double measured = 0.0;
   double simulated = 0.0;     ///< the mean over the seeds that flowed (jam: the share that jammed)
-  double simulated_sd = 0.0;  ///< sample sd over the seeds
+  double simulated_sd = 0.0;  ///< sample sd over the seeds (pooled with LocateOptions::scatter_groups)
   double noise_sd = 0.0;      ///< sd of the difference (both noises combined), widened for Student's t: z =
                               ///< difference / noise_sd
   double z = 0.0;
+  double t = 0.0;  ///< the difference over the un-widened noise: Student's t (z is its normal equivalent)
+  double degrees_of_freedom = 0.0;  ///< of t (Welch-Satterthwaite; 0 where the seeds' share is nil)
   bool significant = false;
   std::string unit;         ///< kg_s, s, Pa, or empty
   std::string description;  ///< in words, e.g. "sensor C reads 1.80x the simulation during steady discharge"
