@@ -102,6 +102,15 @@ std::vector<Candidate> catalogue(const CaseParameters& base) {
                    record_entry(p, "Bean", "Thickness", p.bean.thickness_m);
                  },
                  nullptr});
+  // Size spread: the beans drawn from five size classes of relative sd s (dem/shape.hpp,
+  // Bean/Size spread); soaked beans swell unevenly. Plausible up to 0.3 (the deck's limit).
+  c.push_back({"size_spread", CandidateKind::physics, "relative sd of the bean size", base.bean.size_spread,
+               std::max(base.bean.size_spread, 0.0) + 0.1, 0.0, 0.3,
+               [](CaseParameters& p, double s) {
+                 p.bean.size_spread = std::clamp(s, 0.0, 0.3);
+                 record_entry(p, "Bean", "Size spread", p.bean.size_spread);
+               },
+               nullptr});
   // The load cell: the box below the orifice at a drop height h (the stream's fall time and impact).
   c.push_back({"load_cell", CandidateKind::instrument, "drop height of the stream onto the load cell, m", 0.0,
                0.2, 0.0, 2.0, nullptr, [](const Observation& o, double h) {
@@ -316,6 +325,56 @@ double chi2_of(const diagnosis::FeatureSet& features, const std::map<std::string
   return chi2;
 }
 
+/// A fit's 95 % interval of parameter k: found from the misfit where the refit did, else linearised.
+std::pair<double, double> interval_of(const diagnosis::ModelFit& f, std::size_t k) {
+  if (k < f.interval_low.size()) return {f.interval_low[k], f.interval_high[k]};
+  return {f.values[k] - f.half_interval[k], f.values[k] + f.half_interval[k]};
+}
+
+/// The 95 % interval of a one-parameter fit from chi^2 itself: where chi^2(p) = chi^2_min + 3.84
+/// (the profile likelihood's interval), by bisection on each side of the minimum within [low,
+/// high]; a side that stays below the level reaches the bound. For the cheap candidates only
+/// (each evaluation is a model applied to runs already made).
+std::pair<double, double> profile_interval(const std::function<double(double)>& chi2, double best,
+                                           double chi2_min, double low, double high) {
+  const double level = chi2_min + 3.84;
+  auto side = [&](double bound) {
+    if (chi2(bound) <= level) return bound;
+    double inside = best, outside = bound;
+    for (int i = 0; i < 40; ++i) {
+      const double mid = 0.5 * (inside + outside);
+      (chi2(mid) <= level ? inside : outside) = mid;
+    }
+    return 0.5 * (inside + outside);
+  };
+  return {side(low), side(high)};
+}
+
+/// The 95 % interval from the parabola through the evaluations nearest the minimum (at least three
+/// distinct values): chi^2 ~ a (p - p*)^2 + b (p - p*) + c, half-width sqrt(3.84 / a). None where
+/// the points are too few or the parabola opens downward.
+std::optional<double> parabola_half_interval(std::vector<std::pair<double, double>> evaluations,
+                                             double best) {
+  std::sort(evaluations.begin(), evaluations.end(), [&](const auto& x, const auto& y) {
+    return std::abs(x.first - best) < std::abs(y.first - best);
+  });
+  evaluations.erase(std::unique(evaluations.begin(), evaluations.end(),
+                                [](const auto& x, const auto& y) { return x.first == y.first; }),
+                    evaluations.end());
+  if (evaluations.size() < 3) return std::nullopt;
+  evaluations.resize(std::min<std::size_t>(evaluations.size(), 5));
+  Eigen::MatrixXd A(Eigen::Index(evaluations.size()), 3);
+  Eigen::VectorXd y(Eigen::Index(evaluations.size()));
+  for (std::size_t i = 0; i < evaluations.size(); ++i) {
+    const double d = evaluations[i].first - best;
+    A.row(Eigen::Index(i)) << d * d, d, 1.0;
+    y[Eigen::Index(i)] = evaluations[i].second;
+  }
+  const Eigen::Vector3d abc = A.colPivHouseholderQr().solve(y);
+  if (!(abc[0] > 0.0)) return std::nullopt;
+  return std::sqrt(3.84 / abc[0]);
+}
+
 nlohmann::json fit_json(const diagnosis::ModelFit& f, const std::vector<Candidate>& cat, double bic_before) {
   nlohmann::json j;
   j["name"] = public_name(f.name);
@@ -333,7 +392,7 @@ nlohmann::json fit_json(const diagnosis::ModelFit& f, const std::vector<Candidat
       if (c.name == f.parameters[k]) what = c.parameter;
     params[what] = {{"candidate", public_name(f.parameters[k])},
                     {"value", f.values[k]},
-                    {"interval", {f.values[k] - f.half_interval[k], f.values[k] + f.half_interval[k]}}};
+                    {"interval", {interval_of(f, k).first, interval_of(f, k).second}}};
   }
   j["parameters"] = params;
   return j;
@@ -375,7 +434,7 @@ void write_recording_files(const fs::path& dir, const Observation& o, const std:
 }  // namespace
 
 std::vector<std::string> diagnosis_catalogue_names() {
-  return {"cohesion",        "shape",       "rolling_model",       "load_cell",
+  return {"cohesion",        "shape",       "size_spread",         "rolling_model", "load_cell",
           "pressure_sensor", "pp_friction", "pp_rolling_friction", "density"};
 }
 
@@ -419,10 +478,37 @@ int run_diagnose(const DiagnoseOptions& options) {
 
   Runner runner(options, options.output_directory / "runs");
   diagnosis::LocateOptions locate;
-  // 1-2. The baseline and what it misses.
+  // 1-2. The baseline and what it misses. Three seeds know their own scatter poorly (Student's t
+  // with 2 degrees of freedom), so the location is made twice: a screen on the baseline alone, and,
+  // where the screen sees a difference of |t| >= the threshold, the location again once the paired
+  // runs are in, their scatter pooled with the baseline's (LocateOptions::scatter_groups).
   const std::vector<Observation> baseline = runner.run("baseline", base);
+  const std::vector<diagnosis::Mismatch> screen = diagnosis::locate_mismatches(measured, baseline, locate);
+  const bool worth_probing = std::any_of(screen.begin(), screen.end(), [&](const diagnosis::Mismatch& m) {
+    const double relative = m.simulated != 0.0 ? (m.measured - m.simulated) / std::abs(m.simulated) : 0.0;
+    return m.significant || (m.channel != "jam" && std::abs(m.t) >= locate.z_threshold &&
+                             std::abs(relative) >= locate.min_relative_difference);
+  });
+
+  // 3a. Paired runs (the same seeds) at each candidate's probe; an instrument's probe is its model
+  // on the baseline runs.
+  std::map<std::string, std::vector<Observation>> probe_runs;
+  diagnosis::LocateOptions pooled = locate;
+  for (const auto& c : cat) {
+    if (!worth_probing) break;
+    std::vector<Observation> runs;
+    if (c.apply_to_observation) {
+      for (const auto& o : baseline) runs.push_back(c.apply_to_observation(o, c.probe));
+    } else {
+      CaseParameters p = base;
+      c.apply_to_case(p, c.probe);
+      runs = runner.run(c.name, p);
+      pooled.scatter_groups.push_back(runs);  // (an instrument's are the baseline's: not new scatter)
+    }
+    probe_runs[c.name] = std::move(runs);
+  }
   const std::vector<diagnosis::Mismatch> mismatches =
-      diagnosis::locate_mismatches(measured, baseline, locate);
+      worth_probing ? diagnosis::locate_mismatches(measured, baseline, pooled) : screen;
   bool significant = false;
   diagnosis::FeatureSet features;
   std::vector<double> measured_v, baseline_v, noise_v;
@@ -438,29 +524,21 @@ int run_diagnose(const DiagnoseOptions& options) {
   features.measured = Eigen::Map<Eigen::VectorXd>(measured_v.data(), Eigen::Index(measured_v.size()));
   features.baseline = Eigen::Map<Eigen::VectorXd>(baseline_v.data(), Eigen::Index(baseline_v.size()));
   features.noise_sd = Eigen::Map<Eigen::VectorXd>(noise_v.data(), Eigen::Index(noise_v.size()));
-  std::cout << "silo diagnose: " << mismatches.size() << " features located, "
+  std::cout << "silo diagnose: " << mismatches.size() << " features located"
+            << (worth_probing ? " (the seeds' scatter pooled over the paired runs)" : "") << ", "
             << std::count_if(mismatches.begin(), mismatches.end(),
                              [](const auto& m) { return m.significant; })
             << " significant" << std::endl;
   for (const auto& m : mismatches)
     if (m.significant) std::cout << "silo diagnose:   " << m.description << std::endl;
 
-  // 3. The signatures: paired runs (the same seeds) at each candidate's probe.
+  // 3b. The signatures on the located features.
   const std::map<std::string, double> base_features = simulated_features(measured, baseline, locate);
   std::vector<diagnosis::CandidateSignature> signatures;
-  std::map<std::string, std::vector<Observation>> probe_runs;
   const bool nothing_to_explain = features.keys.empty() || !significant;
   for (const auto& c : cat) {
     if (nothing_to_explain) break;
-    std::vector<Observation> runs;
-    if (c.apply_to_observation) {
-      for (const auto& o : baseline) runs.push_back(c.apply_to_observation(o, c.probe));
-    } else {
-      CaseParameters p = base;
-      c.apply_to_case(p, c.probe);
-      runs = runner.run(c.name, p);
-    }
-    const auto probe = simulated_features(measured, runs, locate);
+    const auto probe = simulated_features(measured, probe_runs.at(c.name), locate);
     diagnosis::CandidateSignature s{
         c.name,  c.kind, c.parameter, c.baseline,
         c.probe, c.low,  c.high,      Eigen::VectorXd::Zero(Eigen::Index(features.keys.size()))};
@@ -470,7 +548,6 @@ int run_diagnose(const DiagnoseOptions& options) {
       if (a != probe.end() && b != base_features.end()) s.shift[Eigen::Index(i)] = a->second - b->second;
     }
     signatures.push_back(std::move(s));
-    probe_runs[c.name] = std::move(runs);
   }
   diagnosis::Explanation linear;
   if (nothing_to_explain) {
@@ -499,6 +576,7 @@ int run_diagnose(const DiagnoseOptions& options) {
     }
     std::vector<Observation> best_runs;
     double best_chi2 = std::numeric_limits<double>::infinity();
+    std::vector<std::pair<double, double>> evaluations;
     auto objective = [&](const std::vector<double>& x) {
       std::vector<Observation> runs;
       if (c->apply_to_observation) {
@@ -511,6 +589,7 @@ int run_diagnose(const DiagnoseOptions& options) {
         runs = runner.run(name.str(), p);
       }
       const double chi2 = chi2_of(features, simulated_features(measured, runs, locate));
+      evaluations.emplace_back(x[0], chi2);
       if (chi2 < best_chi2) {
         best_chi2 = chi2;
         best_runs = runs;
@@ -525,8 +604,25 @@ int run_diagnose(const DiagnoseOptions& options) {
     g.values = {result.parameters[0]};
     g.chi2 = result.objective;
     g.bic = diagnosis::bic(g.chi2, c->switches_model ? 2 : 1, std::size_t(features.keys.size()));
+    // The interval from chi^2 itself, not from the probe's linearisation: the profile for an
+    // instrument (no runs needed), the parabola through the fit's evaluations for physics.
+    if (c->apply_to_observation) {
+      const auto [lo, hi] = profile_interval(
+          [&](double p) {
+            std::vector<Observation> runs;
+            for (const auto& o : baseline) runs.push_back(c->apply_to_observation(o, p));
+            return chi2_of(features, simulated_features(measured, runs, locate));
+          },
+          g.values[0], g.chi2, c->low, c->high);
+      g.interval_low = {lo};
+      g.interval_high = {hi};
+    } else if (const auto half = parabola_half_interval(evaluations, g.values[0])) {
+      g.interval_low = {g.values[0] - *half};
+      g.interval_high = {g.values[0] + *half};
+    }
+    const auto [lo, hi] = interval_of(g, 0);
     g.plausible = g.values[0] >= c->low && g.values[0] <= c->high &&
-                  (c->switches_model || std::abs(g.values[0] - c->baseline) > g.half_interval[0]);
+                  (c->switches_model || c->baseline < lo || c->baseline > hi);
     g.within_noise =
         g.chi2 <= diagnosis::chi_square_quantile(0.99, std::max<std::size_t>(features.keys.size(), 2) - 1);
     refitted.push_back(g);
@@ -576,6 +672,8 @@ int run_diagnose(const DiagnoseOptions& options) {
                                {"simulated_sd", m.simulated_sd},
                                {"noise_sd", m.noise_sd},
                                {"z", m.z},
+                               {"t", m.t},
+                               {"degrees_of_freedom", m.degrees_of_freedom},
                                {"significant", m.significant},
                                {"unit", m.unit},
                                {"description", m.description}});
@@ -601,20 +699,22 @@ int run_diagnose(const DiagnoseOptions& options) {
   write_atomically(options.output_directory / "diagnosis.json",
                    [&](std::ostream& out) { out << j.dump(2) << "\n"; });
   write_atomically(options.output_directory / "mismatches.csv", [&](std::ostream& out) {
-    out << "channel,window,measured,simulated,simulated_sd,noise_sd,z,significant,unit\n";
+    out << "channel,window,measured,simulated,simulated_sd,noise_sd,z,t,degrees_of_freedom,significant,"
+           "unit\n";
     for (const auto& m : mismatches)
       out << m.channel << "," << m.window << "," << m.measured << "," << m.simulated << "," << m.simulated_sd
-          << "," << m.noise_sd << "," << m.z << "," << (m.significant ? "yes" : "no") << "," << m.unit
-          << "\n";
+          << "," << m.noise_sd << "," << m.z << "," << m.t << "," << m.degrees_of_freedom << ","
+          << (m.significant ? "yes" : "no") << "," << m.unit << "\n";
   });
   write_atomically(options.output_directory / "candidates.csv", [&](std::ostream& out) {
-    out << "name,kind,parameter,value,half_interval_95,chi2,bic,score,plausible,within_noise\n";
+    out << "name,kind,parameter,value,interval_95_low,interval_95_high,chi2,bic,score,plausible,within_"
+           "noise\n";
     auto row = [&](const diagnosis::ModelFit& f) {
       for (std::size_t k = 0; k < f.parameters.size(); ++k)
         out << public_name(f.name) << "," << diagnosis::to_string(f.kind) << "," << f.parameters[k] << ","
-            << f.values[k] << "," << f.half_interval[k] << "," << f.chi2 << "," << f.bic << ","
-            << e.bic_before - f.bic << "," << (f.plausible ? "yes" : "no") << ","
-            << (f.within_noise ? "yes" : "no") << "\n";
+            << f.values[k] << "," << interval_of(f, k).first << "," << interval_of(f, k).second << ","
+            << f.chi2 << "," << f.bic << "," << e.bic_before - f.bic << "," << (f.plausible ? "yes" : "no")
+            << "," << (f.within_noise ? "yes" : "no") << "\n";
     };
     for (const auto& f : e.candidates) row(f);
     if (!e.recalibration.name.empty()) row(e.recalibration);
@@ -703,15 +803,15 @@ int run_conceal(const ConcealOptions& options) {
   CaseParameters params = parse_case_file(options.case_file.string());
   const std::vector<Candidate> cat = catalogue(params);
   std::vector<std::pair<const Candidate*, double>> effects;
+  std::string names;  // the catalogue for this deck, in the error of an unknown effect
+  for (const auto& c : cat)
+    if (c.name.find(':') == std::string::npos || c.name == "pressure_sensor:A")
+      names +=
+          (names.empty() ? "" : ", ") + (c.name == "pressure_sensor:A" ? "pressure_sensor:A..E" : c.name);
   for (const auto& [name, value] : options.effects) {
     const auto c = std::find_if(cat.begin(), cat.end(), [&](const Candidate& x) { return x.name == name; });
     if (c == cat.end())
-      throw InputError(
-          "--effect", 0, "",
-          "'" + name +
-              "' is not a candidate (cohesion, shape, rolling_model, load_cell, pressure_sensor:A..E, "
-              "pp_friction, "
-              "pp_rolling_friction, density)");
+      throw InputError("--effect", 0, "", "'" + name + "' is not a candidate (" + names + ")");
     if (!(value >= c->low && value <= c->high) && c->kind != CandidateKind::recalibration)
       throw InputError("--effect", 0, "",
                        name + " = " + number_text(value) + " is outside its plausible range [" +

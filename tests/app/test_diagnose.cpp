@@ -54,8 +54,11 @@ TEST_F(Diagnose, NoConcealedEffectNamesNoMissingPhysics) {
 }
 
 TEST_F(Diagnose, ConcealedLoadCellFallIsBlamedOnTheInstrument) {
-  // The stream falls 0.3 m onto the box: the cell reads late and, while the stream hits it, high.
-  const fs::path recording = conceal("load_cell", "--effect load_cell=0.3");
+  // The stream falls 0.1 m onto the box: the cell reads 0.14 s late and, while the stream hits it,
+  // high. (The quick case empties in 0.34 s: a drop of much more delays the whole discharge past
+  // the start-up window, whose rate is then nil at any height, and the height is not resolved;
+  // the reduced case of results/diagnosis/ takes 0.3 m.)
+  const fs::path recording = conceal("load_cell", "--effect load_cell=0.1");
   const nlohmann::json truth = read_json(dir_ / "load_cell.truth.json");
   ASSERT_EQ(truth["effects"][0]["name"], "load_cell");
   const fs::path out = dir_ / "diagnosis";
@@ -67,7 +70,9 @@ TEST_F(Diagnose, ConcealedLoadCellFallIsBlamedOnTheInstrument) {
   ASSERT_FALSE(j["accepted"].empty()) << j.dump(2);
   EXPECT_EQ(j["accepted"][0]["name"], "load_cell");
   const auto& drop = j["accepted"][0]["parameters"].begin().value();
-  EXPECT_NEAR(drop["value"].get<double>(), 0.3, 0.1) << j.dump(2);
+  EXPECT_NEAR(drop["value"].get<double>(), 0.1, 0.05) << j.dump(2);
+  EXPECT_LE(drop["interval"][0].get<double>(), 0.1) << j.dump(2);  // the truth in the 95 % interval
+  EXPECT_GE(drop["interval"][1].get<double>(), 0.1) << j.dump(2);
   EXPECT_LT(j["misfit_after"].get<double>(), 0.5 * j["misfit_before"].get<double>());
   // The ranking carries a score for each candidate weighed.
   ASSERT_FALSE(j["candidates"].empty());
