@@ -287,17 +287,6 @@ private:
   int fd_ = -1;
 };
 
-/// The deck as the checkpoint compares it: every entry but those that cannot change the results.
-std::string results_relevant_parameters(const nlohmann::json& as_parsed) {
-  nlohmann::json p = as_parsed;
-  if (p.contains("Run")) {
-    p["Run"].erase("Threads");
-    p["Run"].erase("Progress interval");
-  }
-  if (p.contains("Output")) p["Output"].erase("Checkpoint interval");
-  return p.dump();
-}
-
 /// The first entry where two decks differ: its "Section/Entry" path and how it differs.
 std::pair<std::string, std::string> first_difference(const nlohmann::json& checkpoint,
                                                      const nlohmann::json& deck,
@@ -334,6 +323,16 @@ std::string dem_checkpoint_commit(const std::filesystem::path& checkpoint_file) 
   dem::CheckpointReader reader(in, checkpoint_file.string());
   reader.section("silo dem driver");  // written first by run_dem_case, before the engine's state
   return reader.text();
+}
+
+std::string results_relevant_parameters(const nlohmann::json& as_parsed) {
+  nlohmann::json p = as_parsed;
+  if (p.contains("Run")) {
+    p["Run"].erase("Threads");
+    p["Run"].erase("Progress interval");
+  }
+  if (p.contains("Output")) p["Output"].erase("Checkpoint interval");
+  return p.dump();
 }
 
 int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {

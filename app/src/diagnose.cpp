@@ -157,10 +157,11 @@ std::vector<Candidate> catalogue(const CaseParameters& base) {
   // plastic spring-dashpot, rolling_resistance.hpp), its mu_r refitted (a mu_r fitted to one model
   // does not carry to the other). A discrete switch: its parameter is the mu_r under the other
   // model, probed at the baseline's; it does not reduce to the baseline at any value, so its BIC
-  // counts the switch as one parameter more than the value.
+  // counts the switch as one parameter more than the value. Its linearisation scales the switch's
+  // effect with mu_r from 0 (p_0 = 0: only to rank it; its refit runs the model itself).
   if (base.contact_model.rolling_resistance != "none") {
     const std::string other = base.contact_model.rolling_resistance == "type A" ? "type C" : "type A";
-    c.push_back({"rolling_model", CandidateKind::physics, "rolling friction mu_r under " + other, mu_r,
+    c.push_back({"rolling_model", CandidateKind::physics, "rolling friction mu_r under " + other, 0.0,
                  mu_r > 0.0 ? mu_r : 0.02, 0.0, 1.0,
                  [other](CaseParameters& p, double v) {
                    p.contact_model.rolling_resistance = other;
@@ -267,6 +268,20 @@ std::map<std::string, double> simulated_features(const Observation& measured,
   return f;
 }
 
+/// Whether DIR holds a finished `silo dem` run of this build of the deck `p`.
+bool finished_same(const fs::path& dir, const CaseParameters& p) {
+  std::ifstream in(dir / "manifest.json");
+  if (!in || !fs::exists(dir / "dem" / "summary.json")) return false;
+  try {
+    nlohmann::json m;
+    in >> m;
+    return m.value("git_commit", "") == git_commit() && !m.contains("interrupted") && m.contains("result") &&
+           results_relevant_parameters(m.at("parameters")) == results_relevant_parameters(p.as_parsed);
+  } catch (const std::exception&) {
+    return false;  // an unreadable manifest: run it again
+  }
+}
+
 /// Runs the case at the given seeds into DIR/seed<k>, one after the other (each with the deck's
 /// threads or --threads), and reads them.
 class Runner {
@@ -286,6 +301,14 @@ public:
       p.output.checkpoint_interval_s = 0.0;
       DemRunOptions run;
       run.output_directory = runs_ / name / ("seed" + std::to_string(seed));
+      // A finished run of the same build and deck (an interrupted diagnosis given the same OUT
+      // again) is kept: a run is bitwise the same for any thread count, so it would come out equal.
+      if (finished_same(run.output_directory, p)) {
+        std::cout << "silo diagnose: run " << name << " seed " << seed << ": kept (same build and deck)"
+                  << std::endl;
+        out.push_back(read_run(run.output_directory));
+        continue;
+      }
       run.force = true;
       run.command_line =
           options_.command_line + " (diagnosis run " + name + ", seed " + std::to_string(seed) + ")";

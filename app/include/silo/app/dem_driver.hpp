@@ -61,4 +61,9 @@ std::string deck_difference(const nlohmann::json& run_parameters, const nlohmann
 /// is a result, not an error).
 int run_dem_case(const CaseParameters& params, const DemRunOptions& options);
 
+/// The deck as a checkpoint (or a diagnosis's reuse of a finished run) compares it: every entry
+/// but those that cannot change the results (threads, progress and checkpoint intervals: a run is
+/// bitwise the same for any thread count).
+std::string results_relevant_parameters(const nlohmann::json& as_parsed);
+
 }  // namespace silo::app
