@@ -243,7 +243,8 @@ TEST(LocateMismatches, PairedRunsPoolTheirScatterIntoTheSeedsDegreesOfFreedom) {
     for (int i = 0; i < 3; ++i) group[std::size_t(i)].flow_rate_kg_s = 0.8 + 0.1 * g + values[i] - 1.0;
     options.scatter_groups.push_back(group);
   }
-  const Mismatch* m = find(locate_mismatches(rig, sims, options), "flow_rate", "steady");
+  const auto pooled = locate_mismatches(rig, sims, options);
+  const Mismatch* m = find(pooled, "flow_rate", "steady");
   ASSERT_NE(m, nullptr);
   EXPECT_NEAR(m->degrees_of_freedom, 12.0, 1e-9);
   EXPECT_NEAR(m->t, 3.6, 1e-9);
@@ -255,7 +256,8 @@ TEST(LocateMismatches, PairedRunsPoolTheirScatterIntoTheSeedsDegreesOfFreedom) {
   options.scatter_groups.push_back({sims[0], sims[2]});
   options.scatter_groups.back()[0].flow_rate_kg_s = 0.9;
   options.scatter_groups.back()[1].flow_rate_kg_s = 1.1;
-  const Mismatch* wide = find(locate_mismatches(rig, sims, options), "flow_rate", "steady");
+  const auto widened = locate_mismatches(rig, sims, options);
+  const Mismatch* wide = find(widened, "flow_rate", "steady");
   ASSERT_NE(wide, nullptr);
   EXPECT_GT(wide->simulated_sd, 2.0 * sd);
 }
