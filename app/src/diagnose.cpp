@@ -583,13 +583,33 @@ int run_diagnose(const DiagnoseOptions& options) {
     linear = diagnosis::explain(features, signatures, significant);
   }
 
-  // 4. The fits: every instrument (cheap: its model on the baseline runs) and the best physics
-  // candidate (runs at trial values), from the linearised value.
+  // 4. The fits: every instrument (cheap: its model on the baseline runs) first, then the best
+  // physics candidate (runs at trial values), from the linearised value. The physics refit costs
+  // some fifteen runs; it is skipped where a refitted instrument already leaves a misfit within the
+  // noise that is lower than the physics candidate's linearised one by more than the BIC margin
+  // (to be named, the physics would have to gain more than that over its own linearisation).
   std::vector<diagnosis::ModelFit> refitted;
   std::map<std::string, std::vector<Observation>> fitted_runs;
   bool physics_refitted = false;
-  for (const diagnosis::ModelFit& f : linear.candidates) {
+  std::vector<diagnosis::ModelFit> fit_order;
+  for (const int pass : {0, 1})
+    for (const auto& f : linear.candidates)
+      if ((f.kind == CandidateKind::instrument) == (pass == 0)) fit_order.push_back(f);
+  const double margin = diagnosis::SelectionOptions{}.bic_margin;
+  for (const diagnosis::ModelFit& f : fit_order) {
     const auto c = std::find_if(cat.begin(), cat.end(), [&](const Candidate& x) { return x.name == f.name; });
+    if (c != cat.end() && c->kind == CandidateKind::physics && !physics_refitted) {
+      double best_instrument = std::numeric_limits<double>::infinity();
+      for (const auto& r : refitted)
+        if (r.kind == CandidateKind::instrument && r.within_noise)
+          best_instrument = std::min(best_instrument, r.chi2);
+      if (best_instrument + margin < f.chi2) {
+        std::cout << "silo diagnose: " << public_name(f.name) << " not refitted: its linearised chi2 "
+                  << number_text(f.chi2) << " is more than the margin above a refitted instrument's "
+                  << number_text(best_instrument) << std::endl;
+        physics_refitted = true;  // (the physics fit is spent: the rest keep their linearisation)
+      }
+    }
     if (c == cat.end() || (c->kind == CandidateKind::physics && physics_refitted)) {
       diagnosis::ModelFit g = f;
       if (c != cat.end() && c->switches_model)
