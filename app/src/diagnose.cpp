@@ -26,7 +26,6 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <numeric>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -228,14 +227,8 @@ Observation measured_observation(const diagnosis::Recording& r) {
   }
   if (r.markers && r.markers->time_s.size() >= 2) {
     // The index of the layer's mean velocities, its error from the samples' spread.
-    auto mean_sd = [](const std::vector<double>& v) {
-      const double m = std::accumulate(v.begin(), v.end(), 0.0) / double(v.size());
-      double s = 0.0;
-      for (double x : v) s += (x - m) * (x - m);
-      return std::pair{m, std::sqrt(s / double(v.size() - 1))};
-    };
-    const auto [w, sw] = mean_sd(r.markers->v_wall_m_s);
-    const auto [c, sc] = mean_sd(r.markers->v_center_m_s);
+    const double w = sample_mean(r.markers->v_wall_m_s), sw = sample_sd(r.markers->v_wall_m_s);
+    const double c = sample_mean(r.markers->v_center_m_s), sc = sample_sd(r.markers->v_center_m_s);
     const int n = int(r.markers->time_s.size());
     if (c > 0.0) {
       o.mfi = w / c;
