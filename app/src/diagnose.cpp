@@ -136,22 +136,23 @@ std::vector<Candidate> catalogue(const CaseParameters& base) {
                    return read;
                  }});
   }
-  const double mu = base.particle_particle.friction;
-  c.push_back({"pp_friction", CandidateKind::recalibration, "bean-on-bean sliding friction", mu,
-               mu > 0.0 ? 1.2 * mu : 0.05, 0.0, 2.0,
-               [](CaseParameters& p, double v) {
-                 p.particle_particle.friction = std::max(v, 0.0);
-                 record_entry(p, "Particle-particle", "Friction", std::max(v, 0.0));
-               },
-               nullptr});
+  // Re-tuning a bean-on-bean coefficient of the deck: probed `factor` above its value (at `floor`
+  // from zero), plausible in [0, high].
+  const auto retune = [&](const char* name, const char* what, const char* entry,
+                          double InteractionParameters::*member, double factor, double floor, double high) {
+    const double v0 = base.particle_particle.*member;
+    c.push_back({name, CandidateKind::recalibration, what, v0, v0 > 0.0 ? factor * v0 : floor, 0.0, high,
+                 [member, entry](CaseParameters& p, double v) {
+                   p.particle_particle.*member = std::max(v, 0.0);
+                   record_entry(p, "Particle-particle", entry, std::max(v, 0.0));
+                 },
+                 nullptr});
+  };
+  retune("pp_friction", "bean-on-bean sliding friction", "Friction", &InteractionParameters::friction, 1.2,
+         0.05, 2.0);
+  retune("pp_rolling_friction", "bean-on-bean rolling friction", "Rolling friction",
+         &InteractionParameters::rolling_friction, 1.5, 0.02, 1.0);
   const double mu_r = base.particle_particle.rolling_friction;
-  c.push_back({"pp_rolling_friction", CandidateKind::recalibration, "bean-on-bean rolling friction", mu_r,
-               mu_r > 0.0 ? 1.5 * mu_r : 0.02, 0.0, 1.0,
-               [](CaseParameters& p, double v) {
-                 p.particle_particle.rolling_friction = std::max(v, 0.0);
-                 record_entry(p, "Particle-particle", "Rolling friction", std::max(v, 0.0));
-               },
-               nullptr});
   // The rolling resistance model type: the other of type A (constant torque) and type C (elastic-
   // plastic spring-dashpot, rolling_resistance.hpp), its mu_r refitted (a mu_r fitted to one model
   // does not carry to the other). A discrete switch: its parameter is the mu_r under the other
