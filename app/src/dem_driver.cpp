@@ -64,6 +64,7 @@ SiloDemModel build_silo_dem_model(const CaseParameters& params) {
   settings.gravity_m_s2 = dem::Vec3(0.0, 0.0, -params.integration.gravity_m_s2);
   settings.rolling_resistance = dem::rolling_model_from_string(params.contact_model.rolling_resistance);
   settings.rolling_damping_ratio = params.contact_model.rolling_damping_ratio;
+  settings.wall_compliance_m_per_N = params.wall_material.contact_compliance_m_per_N;
   const double r_box = geo.barrel_radius_m() + 0.02;
   const double removal_z = -0.1;
   settings.domain_min_m = dem::Vec3(-r_box, -r_box, removal_z - 0.02);

@@ -10,6 +10,7 @@
 #include "silo/app/validation_table.hpp"
 #include "silo/app/version.hpp"
 #include "silo/coupling/dem_output.hpp"
+#include "silo/dem/contact/wall_compliance.hpp"
 #include "silo/diagnosis/explanation.hpp"
 #include "silo/diagnosis/fit.hpp"
 #include "silo/diagnosis/instrument_models.hpp"
@@ -110,6 +111,26 @@ std::vector<Candidate> catalogue(const CaseParameters& base) {
                  record_entry(p, "Bean", "Size spread", p.bean.size_spread);
                },
                nullptr});
+  // Wall compliance: the acrylic gives way behind each contact (dem/.../wall_compliance.hpp), a
+  // spring in series with the Hertz contact. The plausible range ends at three times the barrel's
+  // own point-load compliance (Reissner's shallow-shell estimate; a cylinder is somewhat softer than
+  // the shallow shell, and the hopper, of smaller radius, stiffer), which is also where it is probed:
+  // a softer wall than that is not this rig's.
+  {
+    const auto& wm = base.wall_material;
+    const double c_barrel = dem::shell_point_load_compliance_m_per_N(
+        wm.youngs_modulus_Pa, wm.poisson_ratio, base.geometry.barrel_wall_thickness_m,
+        0.5 * base.geometry.barrel_inner_diameter_m);
+    const double c0 = wm.contact_compliance_m_per_N;
+    const double high = std::max(3.0 * c_barrel, 2.0 * c0);
+    c.push_back({"wall_compliance", CandidateKind::physics, "wall compliance behind a contact, m/N", c0, high,
+                 0.0, high,
+                 [](CaseParameters& p, double v) {
+                   p.wall_material.contact_compliance_m_per_N = std::max(v, 0.0);
+                   record_entry(p, "Wall material", "Contact compliance", std::max(v, 0.0));
+                 },
+                 nullptr});
+  }
   // The load cell: the box below the orifice at a drop height h (the stream's fall time and impact).
   c.push_back({"load_cell", CandidateKind::instrument, "drop height of the stream onto the load cell, m", 0.0,
                0.2, 0.0, 2.0, nullptr, [](const Observation& o, double h) {
@@ -451,8 +472,8 @@ void write_recording_files(const fs::path& dir, const Observation& o, const std:
 }  // namespace
 
 std::vector<std::string> diagnosis_catalogue_names() {
-  return {"cohesion",        "shape",       "size_spread",         "rolling_model", "load_cell",
-          "pressure_sensor", "pp_friction", "pp_rolling_friction", "density"};
+  return {"cohesion",  "shape",           "size_spread", "rolling_model",       "wall_compliance",
+          "load_cell", "pressure_sensor", "pp_friction", "pp_rolling_friction", "density"};
 }
 
 int run_diagnose(const DiagnoseOptions& options) {

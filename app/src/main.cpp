@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
           "--effect", conceal_effects,
           "NAME=VALUE, a catalogue candidate switched on (repeatable): cohesion (liquid bridge volume, "
           "m3), shape (elongation L/W - 1), size_spread (relative sd of the size), rolling_model (mu_r "
-          "under the other rolling model), "
+          "under the other rolling model), wall_compliance (m/N), "
           "load_cell (drop height, m), pressure_sensor:C (sensor C's gain), pp_friction, "
           "pp_rolling_friction, density (kg/m3)")
       ->check(CLI::Validator(

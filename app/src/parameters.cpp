@@ -367,6 +367,11 @@ void declare_parameters(Schema& s, const WallMaterialParameters& d) {
   s.real("Poisson's ratio", d.poisson_ratio, -1.0, 0.5, "-",
          "Poisson's ratio of the wall material, dimensionless, strictly between -1 and 0.5 "
          "(PMMA: 0.35-0.37).");
+  s.real("Contact compliance", d.contact_compliance_m_per_N, 0.0, 1.0, "m/N",
+         "Local normal compliance of the wall behind a bean's contact, in m/N: the wall's deflection "
+         "under a point load per newton, a spring in series with the Hertz contact "
+         "(dem/include/silo/dem/contact/wall_compliance.hpp). 0 (the default): a rigid wall support. "
+         "A 3 mm acrylic barrel of 150 mm gives R sqrt(3 (1 - nu^2)) / (4 E t^2) = 1.0e-6 m/N.");
   s.leave();
 }
 
@@ -375,6 +380,7 @@ void parse_parameters(const ParameterHandler& prm, WallMaterialParameters& p) {
   p.density_kg_m3 = prm.get_double(path, "Density");
   p.youngs_modulus_Pa = prm.get_double(path, "Young's modulus");
   p.poisson_ratio = prm.get_double(path, "Poisson's ratio");
+  p.contact_compliance_m_per_N = prm.get_double(path, "Contact compliance");
 }
 
 /// Particle-particle and Particle-wall share one struct; only the documentation differs.

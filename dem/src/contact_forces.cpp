@@ -3,6 +3,8 @@
 // step in compute_forces, no virtual call per contact).
 #include "silo/dem/simulation.hpp"
 
+#include "silo/dem/contact/wall_compliance.hpp"
+
 #include "thread_ranges.hpp"
 
 #include <omp.h>
@@ -68,6 +70,7 @@ template <typename Normal, typename Rolling, typename Cohesion>
 void Simulation::compute_forces_with() {
   const double dt = settings_.time_step_s;
   const double rolling_damping = settings_.rolling_damping_ratio;
+  const double wall_compliance = settings_.wall_compliance_m_per_N;
 
   // ---- 1. particle-particle pairs: each pair writes only its own entries ----------------------
   const auto num_pairs = static_cast<std::int64_t>(pair_a_.size());
@@ -376,17 +379,22 @@ void Simulation::compute_forces_with() {
                                   const Vec3& wall_velocity, int material, const ContactHistory& history_in) {
         const double overlap = r - distance;
         const Vec3 arm = -(r - 0.5 * overlap) * n;
+        const PairCoefficients& coeff = pair_table_(sphere_material_[s], material);
         ContactKinematics k;
         k.normal = n;
-        k.overlap_m = overlap;
         k.relative_velocity = sphere_velocity_[s] + angular_velocity_[body].cross(arm) - wall_velocity;
+        // A compliant wall takes part of the penetration (contact/wall_compliance.hpp, eq. 1).
+        const CompliantWallOverlap split =
+            hertz_overlap_behind_compliant_wall(overlap, coeff.effective_youngs_Pa, r, wall_compliance);
+        k.overlap_m = split.hertz_overlap_m;
+        if (split.rate_factor != 1.0)
+          k.relative_velocity -= (1.0 - split.rate_factor) * k.relative_velocity.dot(n) * n;
         k.relative_angular_velocity = angular_velocity_[body];
         k.effective_radius_m = r;
         k.effective_mass_kg = mass_[body];
         if (has_clumps_ && body_num_spheres_[body] > 1)
           k.effective_mass_kg /= parallel_wall_contacts(s, body, n);
         k.rolling_inertia_kg_m2 = rolling_inertia_of(mass_[body], r);
-        const PairCoefficients& coeff = pair_table_(sphere_material_[s], material);
         ContactHistory history = history_in;
         double normal_stiffness = 0.0;
         const ContactResult res = Normal::force(k, coeff, history, dt, normal_stiffness);
@@ -409,8 +417,11 @@ void Simulation::compute_forces_with() {
         slot.history = history;
         slot.force_on_wall_N = -res.force;
         slot.contact_point_m = point;
+        // (2/5) k_n delta_c^2 in the Hertz spring, and C F_e^2 / 2 in the wall's.
+        const double delta_c = split.hertz_overlap_m;
+        const double k_n = (4.0 / 3.0) * coeff.effective_youngs_Pa * std::sqrt(r * delta_c);
         slot.elastic_energy_J =
-            0.4 * (2.0 / 3.0) * 2.0 * coeff.effective_youngs_Pa * std::sqrt(r * overlap) * overlap * overlap;
+            0.4 * k_n * delta_c * delta_c + 0.5 * wall_compliance * (k_n * delta_c) * (k_n * delta_c);
       };
 
       ContactHistory touch_history[max_touching_triangles];

@@ -470,6 +470,8 @@ std::string Simulation::startup_report() const {
     out << "  material '" << m.name << "': E = " << m.youngs_modulus_Pa << " Pa, nu = " << m.poisson_ratio
         << ", rho = " << m.density_kg_m3 << " kg/m3\n";
   }
+  if (settings_.wall_compliance_m_per_N > 0.0)
+    out << "  walls compliant behind each contact: " << settings_.wall_compliance_m_per_N << " m/N\n";
   out << "  Verlet skin " << (skin_ > 0.0 ? skin_ : settings_.skin_m) << " m; largest initial overlap "
       << 100.0 * max_relative_overlap() << " % of a radius";
   return out.str();

@@ -6,7 +6,8 @@ add_executable(test_dem
   test_instruments.cpp
   test_checkpoint.cpp
   test_capillary.cpp
-  test_size_spread.cpp)
+  test_size_spread.cpp
+  test_wall_compliance.cpp)
 target_link_libraries(test_dem PRIVATE silo_dem GTest::gtest_main silo_warnings silo_sanitizers)
 target_compile_definitions(test_dem PRIVATE SILO_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gtest_discover_tests(test_dem DISCOVERY_TIMEOUT 60 PROPERTIES LABELS dem ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)

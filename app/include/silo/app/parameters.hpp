@@ -77,10 +77,11 @@ struct BeanParameters {                 // subsection Bean
   double size_spread = 0.0;             // Size spread: relative sd of the size, five classes
 };
 
-struct WallMaterialParameters {      // subsection Wall material
-  double density_kg_m3 = 1190.0;     // Density (PMMA)
-  double youngs_modulus_Pa = 3.3e9;  // Young's modulus
-  double poisson_ratio = 0.37;       // Poisson's ratio, in (-1, 0.5)
+struct WallMaterialParameters {             // subsection Wall material
+  double density_kg_m3 = 1190.0;            // Density (PMMA)
+  double youngs_modulus_Pa = 3.3e9;         // Young's modulus
+  double poisson_ratio = 0.37;              // Poisson's ratio, in (-1, 0.5)
+  double contact_compliance_m_per_N = 0.0;  // Contact compliance: the wall's give behind a contact, m/N
 };
 
 // Both subsections default to these generic values; the reference deck sets the measured

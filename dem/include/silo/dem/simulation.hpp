@@ -42,6 +42,9 @@ struct SimulationSettings {
   NormalTangentialLaw normal_tangential_law = NormalTangentialLaw::hertz_mindlin;
   RollingResistanceModel rolling_resistance = RollingResistanceModel::constant_torque;
   double rolling_damping_ratio = 0.3;      ///< type C only
+  /// Local normal compliance of every wall behind a sphere's contact, m/N (its deflection under a
+  /// point load per newton, in series with the Hertz spring: contact/wall_compliance.hpp); 0: rigid.
+  double wall_compliance_m_per_N = 0.0;
   double rayleigh_warning_fraction = 0.2;  ///< warn when dt exceeds this fraction of dt_R
   double rayleigh_refusal_fraction = 1.0;  ///< refuse to run above this fraction
   /// Rebuild the neighbour lists in cell order every this many rebuilds (0: never reorder).
