@@ -30,12 +30,12 @@ def properties():
     return {int(r["moisture_pct"]): r for r in rows}
 
 
-def bean_volume_m3(m, row):
-    """The model bean's volume: a sphere of d_mean, or the union of the three-sphere clump (spheres of
+def bean_volume_m3(m, row, sphere=False):
+    """The model bean's volume: a sphere of d_mean (below 40 %, or `sphere`), or the union of the three-sphere clump (spheres of
     diameter sqrt(W T), the outer centres (L - d) / 2 from the middle one), as dem/src/shape.cpp builds it.
     The union by inclusion-exclusion: the lens the two outer spheres share lies inside the middle one."""
     mm = lambda key: float(row[key]) * 1e-3  # noqa: E731
-    if m < 40:
+    if m < 40 or sphere:
         return math.pi / 6.0 * mm("d_mean_mm") ** 3
     d = math.sqrt(mm("width_mm") * mm("thickness_mm"))
     r, a = 0.5 * d, 0.5 * (mm("length_mm") - d)
@@ -52,12 +52,14 @@ def derived_density_kg_m3(m, props):
     return m12 * (1.0 - 0.12) / (1.0 - m / 100.0) / bean_volume_m3(m, props[m])
 
 
-def deck(m, orifice_mm, row, quick=False, calibrated=None, fill_count=None):
+def deck(m, orifice_mm, row, quick=False, calibrated=None, fill_count=None, sphere=False):
     """One condition's deck. `calibrated`: the validation set's parameter row (density, bean-on-bean
     friction and rolling friction, with the notes that say where they come from) instead of the
-    literature values; `fill_count`: a reduced charge of that many beans (the quick preset: 1500)."""
+    literature values; `fill_count`: a reduced charge of that many beans (the quick preset: 1500);
+    `sphere`: single spheres of d_mean at any moisture, of the clump's bean mass (a baseline that leaves
+    the shape out, for `silo diagnose`)."""
     mm = lambda key: float(row[key]) * 1e-3  # noqa: E731  (lengths are in mm in the table)
-    clump = m >= 40
+    clump = m >= 40 and not sphere
     fill_count = 1500 if quick and fill_count is None else fill_count
     youngs = float(row["youngs_MPa"]) * 1e6
     reduced = 5e7 if youngs > 5e7 else 0.0
@@ -68,7 +70,8 @@ def deck(m, orifice_mm, row, quick=False, calibrated=None, fill_count=None):
         "  # too, whose beans are as elongated: L/W 1.34)."
         if clump else
         f"# {m} % beans, sphericity {row['sphericity_pct']} %: single spheres of the geometric mean diameter,\n"
-        "  # as the study modelled them; length, width and thickness are used by a clump only.")
+        + ("  # as the study modelled them; length, width and thickness are used by a clump only." if m < 40 else
+           "  # NOT the study's choice (it used clumps at 60 %): a baseline without the elongation, for silo diagnose."))
     stiffness_note = (
         f"# Measured E = {row['youngs_MPa']} MPa is above 5e7 Pa: reduced to 5e7 (Rayleigh step 1.02e-4 s at\n"
         "  # 12 %; the flow rate moves under 1.5 % from 1e7 to 2.5e8, bench/run-stiffness-check). The static\n"
@@ -125,6 +128,13 @@ def deck(m, orifice_mm, row, quick=False, calibrated=None, fill_count=None):
                          f"  # procedure's (cases/validation/README.md): {calibrated['friction_source']}.")
         generator = "cases/paper/make_decks.py --validation"
         title = " (validation set" + (f", reduced charge of {fill_count} beans)" if fill_count else ")")
+        if sphere and m >= 40:
+            # The same bean mass in the d_mean sphere as in the clump the parameter row is for.
+            density *= bean_volume_m3(m, row) / bean_volume_m3(m, row, sphere=True)
+            density_note += ("\n  # Scaled to the d_mean sphere's volume from the clump's (the same bean mass: "
+                             f"{calibrated['density_kg_m3']:.6g} kg/m3 in the clump).")
+            title = title[:-1] + ", single spheres: a baseline that leaves the shape out)"
+
     return f"""# The study's {m} % moisture / {orifice_mm} mm orifice condition{title}.
 #
 # Processes 2022, 10(12), 2622 (shared/BRIEF.md). Measured bean properties: the {m} % row of
@@ -275,6 +285,9 @@ def validation_decks():
             out[f"soy{m}_d{o}.prm"] = deck(m, o, props[m], calibrated=cal[m])
             out[f"reduced/soy{m}_d{o}.prm"] = deck(m, o, props[m], calibrated=cal[m], fill_count=REDUCED_FILL_COUNT)
             out[f"quick/soy{m}_d{o}.prm"] = deck(m, o, props[m], calibrated=cal[m], fill_count=QUICK_FILL_COUNT)
+            if m == 60:  # the diagnosis's single-sphere baseline of the 60 % outcomes (results/diagnosis/)
+                out[f"reduced/soy{m}_d{o}_sphere.prm"] = deck(m, o, props[m], calibrated=cal[m],
+                                                              fill_count=REDUCED_FILL_COUNT, sphere=True)
     return out
 
 
