@@ -4,7 +4,8 @@ the quick preset soy12_d40_quick.prm, from cases/data/soybean_properties.csv (th
 
 Run from anywhere: python3 cases/paper/make_decks.py  (rewrites the decks next to this file).
 python3 cases/paper/make_decks.py --validation writes the validation set instead (cases/validation/:
-the same conditions with the parameters of cases/validation/parameters.csv).
+the same conditions with the parameters of cases/validation/parameters.csv), and with it the
+single-sphere 60 % baselines of cases/diagnosis/.
 Every choice the study did not measure is written into the deck with its source or reasoning."""
 import csv
 import math
@@ -285,10 +286,19 @@ def validation_decks():
             out[f"soy{m}_d{o}.prm"] = deck(m, o, props[m], calibrated=cal[m])
             out[f"reduced/soy{m}_d{o}.prm"] = deck(m, o, props[m], calibrated=cal[m], fill_count=REDUCED_FILL_COUNT)
             out[f"quick/soy{m}_d{o}.prm"] = deck(m, o, props[m], calibrated=cal[m], fill_count=QUICK_FILL_COUNT)
-            if m == 60:  # the diagnosis's single-sphere baseline of the 60 % outcomes (results/diagnosis/)
-                out[f"reduced/soy{m}_d{o}_sphere.prm"] = deck(m, o, props[m], calibrated=cal[m],
-                                                              fill_count=REDUCED_FILL_COUNT, sphere=True)
     return out
+
+
+DIAGNOSIS = HERE.parent / "diagnosis"
+
+
+def diagnosis_decks():
+    """file name -> text: the single-sphere baselines of the 60 % conditions that `silo diagnose` holds to
+    the study's outcomes (cases/recordings/study60_d*). Full charges with the validation set's
+    parameters, since a reduced charge's rate is not the 7 kg bed's (cases/validation/README.md, step 3).
+    Not in cases/validation/, whose every deck `silo validate --cases` takes."""
+    props, cal = properties(), validation_parameters()
+    return {f"soy60_d{o}_sphere.prm": deck(60, o, props[60], calibrated=cal[60], sphere=True) for o in (40, 50, 60)}
 
 
 def main():
@@ -299,6 +309,10 @@ def main():
             (VALIDATION / name).parent.mkdir(parents=True, exist_ok=True)
             (VALIDATION / name).write_text(text)
         print(f"wrote {len(written)} decks in {VALIDATION}")
+        DIAGNOSIS.mkdir(exist_ok=True)
+        for name, text in diagnosis_decks().items():
+            (DIAGNOSIS / name).write_text(text)
+        print(f"wrote 3 decks in {DIAGNOSIS}")
         return
     if sys.argv[1:]:
         sys.exit("usage: make_decks.py [--validation]")

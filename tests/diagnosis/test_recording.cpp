@@ -10,6 +10,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace fs = std::filesystem;
 using silo::diagnosis::read_recording;
@@ -208,4 +209,43 @@ TEST_F(RecordingFolder, OutcomeValuesAreChecked) {
       },
   };
   for (const auto& c : cases) c();
+}
+
+// The study's 60 % recordings (cases/recordings/): each reads, its condition is the full-charge
+// deck of its orifice, and its outcomes are the study's table (cases/data/paper_calibration_outcomes.csv).
+TEST(StudyRecordings, The60PercentRecordingsCarryTheTablesOutcomes) {
+  const fs::path source(SILO_SOURCE_DIR);
+  std::ifstream table(source / "cases" / "data" / "paper_calibration_outcomes.csv");
+  ASSERT_TRUE(table) << "no outcomes table";
+  std::string line;
+  int checked = 0;
+  while (std::getline(table, line)) {
+    if (line.empty() || line[0] == '#' || line.rfind("moisture_pct", 0) == 0) continue;
+    std::vector<std::string> cell;
+    std::stringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cell.push_back(c);
+    if (cell.at(0) != "60") continue;
+    const std::string orifice = cell.at(1);
+    const auto r = read_recording(source / "cases" / "recordings" / ("study60_d" + orifice));
+    EXPECT_EQ(r.condition.case_file.filename().string(), "soy60_d" + orifice + ".prm");
+    EXPECT_TRUE(fs::exists(r.condition.case_file)) << r.condition.case_file;
+    ASSERT_TRUE(r.outcomes.jammed);
+    EXPECT_EQ(*r.outcomes.jammed, cell.at(2) == "yes") << orifice;
+    EXPECT_EQ(r.outcomes.repeats, 5);  // BRIEF.md: each condition was repeated five times
+    if (cell.at(4).empty()) {
+      EXPECT_FALSE(r.outcomes.flow_rate_kg_s) << orifice;
+    } else {
+      ASSERT_TRUE(r.outcomes.flow_rate_kg_s) << orifice;
+      EXPECT_DOUBLE_EQ(*r.outcomes.flow_rate_kg_s, std::stod(cell.at(4))) << orifice;
+    }
+    if (!cell.at(5).empty()) {
+      ASSERT_TRUE(r.outcomes.mfi && r.outcomes.mfi_sd && r.outcomes.discharge_time_s) << orifice;
+      EXPECT_DOUBLE_EQ(*r.outcomes.discharge_time_s, std::stod(cell.at(3))) << orifice;
+      EXPECT_DOUBLE_EQ(*r.outcomes.mfi, std::stod(cell.at(5))) << orifice;
+      EXPECT_DOUBLE_EQ(*r.outcomes.mfi_sd, std::stod(cell.at(6))) << orifice;
+    }
+    EXPECT_EQ(r.outcomes.flow_class.value_or(""), cell.at(7)) << orifice;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 3);
 }
