@@ -10,11 +10,16 @@ file(READ ${SILO_FULL_CASE} SILO_FULL_CASE_TEXT)
 configure_file(src/embedded_default_case.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_default_case.cpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${SILO_DEFAULT_CASE} ${SILO_FULL_CASE})
 
+# How the DEM engine is compiled, part of its identity (cmake/GitVersion.cmake).
+string(TOUPPER "${CMAKE_BUILD_TYPE}" build_type_upper)
+set(SILO_ENGINE_FLAGS "${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${CMAKE_BUILD_TYPE} \
+${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${build_type_upper}} sanitize=${SILO_SANITIZE}")
 # The git commit is read at every build (not only at configure time), so --version and the manifest
 # name the commit the binary was built from.
 add_custom_target(silo_git_version
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/version.cpp
-          -DVERSION=${PROJECT_VERSION} -P ${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake
+          -DVERSION=${PROJECT_VERSION} "-DENGINE_FLAGS=${SILO_ENGINE_FLAGS}"
+          -P ${PROJECT_SOURCE_DIR}/cmake/GitVersion.cmake
   BYPRODUCTS ${CMAKE_CURRENT_BINARY_DIR}/version.cpp
   COMMENT "Reading the git commit")
 

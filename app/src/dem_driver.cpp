@@ -318,7 +318,7 @@ std::string deck_difference(const nlohmann::json& run_parameters, const nlohmann
   return entry.empty() ? std::string() : entry + ": " + how;
 }
 
-std::string dem_checkpoint_commit(const std::filesystem::path& checkpoint_file) {
+std::string dem_checkpoint_engine(const std::filesystem::path& checkpoint_file) {
   std::ifstream in(checkpoint_file, std::ios::binary);
   if (!in) throw dem::CheckpointError("cannot read " + checkpoint_file.string());
   dem::CheckpointReader reader(in, checkpoint_file.string());
@@ -414,12 +414,12 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
     dem::CheckpointReader& in = *resume;
     in.section("silo dem driver");
     const std::string written_by = in.text();
-    if (written_by != git_commit())
+    if (written_by != dem_engine())
       throw std::runtime_error("cannot resume " + out.string() +
-                               ": its checkpoint was written by silo commit " + written_by +
-                               ", this binary is commit " + git_commit() +
-                               "; resume with the build that started the run (another build may step "
-                               "differently, and the run would be neither)");
+                               ": its checkpoint was written by a silo build of DEM engine " + written_by +
+                               ", this binary's is " + dem_engine() + " (commit " + git_commit() +
+                               "); resume with a build of that engine (another may step differently, "
+                               "and the run would be neither)");
     const std::string deck = in.text();
     const std::string here = results_relevant_parameters(params.as_parsed);
     if (deck != here) {
@@ -709,7 +709,7 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
       if (!file) throw std::runtime_error("cannot write " + partial.string());
       dem::CheckpointWriter ck(file);
       ck.section("silo dem driver");
-      ck.text(git_commit());
+      ck.text(dem_engine());  // the engine's identity, not the commit: what a resume must match
       ck.text(results_relevant_parameters(params.as_parsed));
       ck.value(load_cell.bytes_written());
       ck.value(static_cast<std::uint64_t>(load_cell.rows_written()));

@@ -284,17 +284,29 @@ std::map<std::string, double> simulated_features(const Observation& measured,
 }
 
 /// Whether DIR holds a finished `silo dem` run of this build of the deck `p`.
-bool finished_same(const fs::path& dir, const CaseParameters& p) {
+/// What an earlier diagnosis left of one run in its folder: nothing usable, a finished run of this
+/// DEM engine and deck (kept), or a stopped one with a checkpoint of both (resumed).
+enum class EarlierRun { none, finished, stopped };
+
+EarlierRun earlier_run(const fs::path& dir, const CaseParameters& p) {
   std::ifstream in(dir / "manifest.json");
-  if (!in || !fs::exists(dir / "dem" / "summary.json")) return false;
+  if (!in) return EarlierRun::none;
   try {
     nlohmann::json m;
     in >> m;
-    return m.value("git_commit", "") == git_commit() && !m.contains("interrupted") && m.contains("result") &&
-           results_relevant_parameters(m.at("parameters")) == results_relevant_parameters(p.as_parsed);
+    if (m.value("dem_engine", "") != dem_engine() ||
+        results_relevant_parameters(m.at("parameters")) != results_relevant_parameters(p.as_parsed))
+      return EarlierRun::none;
+    if (fs::exists(dir / "dem" / "summary.json") && !m.contains("interrupted") && m.contains("result"))
+      return EarlierRun::finished;
+    const fs::path checkpoint = dir / "dem" / "checkpoint.bin";
+    if (!fs::exists(dir / "dem" / "summary.json") && fs::exists(checkpoint) &&
+        dem_checkpoint_engine(checkpoint) == dem_engine())
+      return EarlierRun::stopped;
   } catch (const std::exception&) {
-    return false;  // an unreadable manifest: run it again
+    // an unreadable manifest or checkpoint: run it again
   }
+  return EarlierRun::none;
 }
 
 /// Runs the case at the given seeds into DIR/seed<k>, one after the other (each with the deck's
@@ -313,23 +325,30 @@ public:
       if (options_.threads > 0) p.run.threads = options_.threads;
       p.output.snapshot_interval_s = 0.0;  // the diagnosis reads no particle snapshots
       p.as_parsed["Output"]["Snapshot interval"] = "0";
-      p.output.checkpoint_interval_s = 0.0;
+      // A long run (a full charge) leaves a checkpoint every so often, so that a diagnosis stopped
+      // with it resumes where the run stood.
+      p.output.checkpoint_interval_s = options_.checkpoint_interval_s;
+      p.as_parsed["Output"]["Checkpoint interval"] = number_text(options_.checkpoint_interval_s);
       DemRunOptions run;
       run.output_directory = runs_ / name / ("seed" + std::to_string(seed));
-      // A finished run of the same build and deck (an interrupted diagnosis given the same OUT
-      // again) is kept: a run is bitwise the same for any thread count, so it would come out equal.
-      if (finished_same(run.output_directory, p)) {
-        std::cout << "silo diagnose: run " << name << " seed " << seed << ": kept (same build and deck)"
+      // A finished run of the same DEM engine and deck (an interrupted diagnosis given the same OUT
+      // again) is kept: a run is bitwise the same for any thread count, so it would come out equal;
+      // a stopped one continues from its checkpoint.
+      const EarlierRun earlier = earlier_run(run.output_directory, p);
+      if (earlier == EarlierRun::finished) {
+        std::cout << "silo diagnose: run " << name << " seed " << seed << ": kept (same DEM engine and deck)"
                   << std::endl;
         out.push_back(read_run(run.output_directory));
         continue;
       }
-      run.force = true;
+      run.resume = earlier == EarlierRun::stopped;
+      run.force = !run.resume;
       run.command_line =
           options_.command_line + " (diagnosis run " + name + ", seed " + std::to_string(seed) + ")";
       run.case_file = p.source;
       ++count_;
-      std::cout << "silo diagnose: run " << count_ << ": " << name << " seed " << seed << std::endl;
+      std::cout << "silo diagnose: run " << count_ << ": " << name << " seed " << seed
+                << (run.resume ? " (resumed from its checkpoint)" : "") << std::endl;
       const auto start = std::chrono::steady_clock::now();
       const int code = run_dem_case(p, run);
       seconds_ += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -713,6 +732,7 @@ int run_diagnose(const DiagnoseOptions& options) {
   // 6. The outputs.
   nlohmann::json j;
   j["silo_version"] = std::string(version()) + " (commit " + git_commit() + ")";
+  j["dem_engine"] = dem_engine();
   j["command"] = options.command_line;
   j["recording"] = fs::absolute(options.recording).string();
   j["case"] = fs::absolute(case_file).string();

@@ -221,6 +221,12 @@ int main(int argc, char** argv) {
       ->add_option("--fit-evaluations", diagnose.fit_evaluations,
                    "Trial values of the best physics candidate's parameter the fit may run (default 6)")
       ->check(CLI::Range(1, 200));
+  diagnose_cmd
+      ->add_option(
+          "--checkpoint-interval", diagnose.checkpoint_interval_s,
+          "Wall-clock seconds between each run's checkpoints (default 600; 0: none). Given the same "
+          "--out again (with --force), a diagnosis keeps its finished runs and resumes a stopped one")
+      ->check(CLI::Range(0.0, 1e7));
   diagnose_cmd->add_flag("--force", diagnose.force, "Write into a non-empty output folder");
 
   silo::app::ConcealOptions conceal;

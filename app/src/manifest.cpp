@@ -26,6 +26,7 @@ RunManifest::RunManifest(std::string command)
   data_["command"] = std::move(command);
   data_["version"] = version();
   data_["git_commit"] = git_commit();
+  data_["dem_engine"] = dem_engine();
   data_["start_time"] = iso8601_utc(std::chrono::system_clock::now());
 }
 

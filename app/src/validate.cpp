@@ -830,16 +830,19 @@ int run_validation(const ValidateOptions& o) {
       runs.push_back(r);
     }
   if (o.resume) {
-    // A checkpoint continues only with the build that wrote it (silo dem refuses another): say so
-    // now, before any run starts, rather than fail those runs one by one hours into the set.
+    // A checkpoint continues only with a build of the engine that wrote it (silo dem refuses
+    // another): say so now, before any run starts, rather than fail those runs one by one hours
+    // into the set.
     for (const RunResult& r : runs) {
       if (!fs::exists(checkpoint_of(r)) || fs::exists(r.directory / "dem" / "summary.json")) continue;
-      const std::string written_by = dem_checkpoint_commit(checkpoint_of(r));
-      if (written_by != git_commit())
+      const std::string written_by = dem_checkpoint_engine(checkpoint_of(r));
+      if (written_by != dem_engine())
         throw OutputDirectoryError("cannot resume " + r.directory.string() +
-                                   ": its checkpoint was written by silo commit " + written_by +
-                                   ", this binary is commit " + git_commit() +
-                                   "; resume with that build, or remove the run's folder to start it again");
+                                   ": its checkpoint was written by a silo build of DEM engine " +
+                                   written_by + ", this binary's is " + dem_engine() + " (commit " +
+                                   git_commit() +
+                                   "); resume with a build of that engine, or remove the run's folder to "
+                                   "start it again");
     }
   }
   if (o.resume) {

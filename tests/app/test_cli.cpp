@@ -335,20 +335,21 @@ TEST_F(SiloCli, AResumeWithAnotherDeckOrWithoutACheckpointIsRefused) {
   EXPECT_EQ(none.exit_code, 3) << none.output;
   EXPECT_NE(none.output.find("checkpoint.bin"), std::string::npos) << none.output;
 
-  // A checkpoint of another build: refused, naming both commits.
+  // A checkpoint of a build of another DEM engine: refused, naming both engines.
   {
-    const std::string version = run("--version").output;  // "silo X (commit C)"
-    const std::size_t at = version.find("(commit ");
-    ASSERT_NE(at, std::string::npos) << version;
-    const std::string commit = version.substr(at + 8, version.find(')', at) - at - 8);
+    const std::string engine = nlohmann::json::parse(read(out / "manifest.json")).at("dem_engine");
+    ASSERT_EQ(engine.size(), 12u);
     std::string other_build = checkpoint;
-    const std::size_t where = other_build.find(commit);
+    const std::size_t where = other_build.find(engine);
     ASSERT_NE(where, std::string::npos);
     other_build[where] = other_build[where] == '0' ? '1' : '0';
     std::ofstream(out / "dem" / "checkpoint.bin", std::ios::binary | std::ios::trunc) << other_build;
     const Result foreign = run("dem " + deck.string() + " --out " + out.string() + " --resume");
     EXPECT_EQ(foreign.exit_code, 1) << foreign.output;
-    EXPECT_NE(foreign.output.find("written by silo commit"), std::string::npos) << foreign.output;
+    EXPECT_NE(foreign.output.find("written by a silo build of DEM engine " + other_build.substr(where, 12)),
+              std::string::npos)
+        << foreign.output;
+    EXPECT_NE(foreign.output.find("this binary's is " + engine), std::string::npos) << foreign.output;
   }
 
   // A second run on a folder that a run is writing into is refused, whatever it asks for.

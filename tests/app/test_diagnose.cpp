@@ -80,6 +80,37 @@ TEST_F(Diagnose, ConcealedLoadCellFallIsBlamedOnTheInstrument) {
     EXPECT_TRUE(c.contains("name"));
     EXPECT_TRUE(c.contains("score"));
   }
+
+  // Given the same OUT again, the diagnosis keeps its finished runs (same DEM engine and deck) and
+  // resumes a stopped one from its checkpoint: here the baseline's first seed, stopped by hand
+  // 0.2 s into its fill from the deck its manifest recorded. The verdict and the fit come out the
+  // same, since a resumed run is bitwise the one that went through.
+  const fs::path seed1 = out / "runs" / "baseline" / "seed1";
+  const nlohmann::json manifest = read_json(seed1 / "manifest.json");
+  const fs::path deck = dir_ / "seed1.prm";
+  {
+    std::ofstream prm(deck);
+    for (const auto& [subsection, entries] : manifest["parameters"].items()) {
+      prm << "subsection " << subsection << "\n";
+      for (const auto& [entry, value] : entries.items())
+        prm << "  set " << entry << " = " << value.get<std::string>() << "\n";
+      prm << "end\n";
+    }
+  }
+  const Result stopped = run("dem " + deck.string() + " --out " + seed1.string() + " --force --stop-at 0.2");
+  ASSERT_EQ(stopped.exit_code, 0) << stopped.output;
+  ASSERT_TRUE(fs::exists(seed1 / "dem" / "checkpoint.bin"));
+  ASSERT_FALSE(fs::exists(seed1 / "dem" / "summary.json"));
+  const Result again = diagnose(recording, out, "--candidates load_cell,density --force");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_NE(again.output.find("baseline seed 1 (resumed from its checkpoint)"), std::string::npos)
+      << again.output;
+  EXPECT_NE(again.output.find("run baseline seed 2: kept (same DEM engine and deck)"), std::string::npos)
+      << again.output;
+  const nlohmann::json k = read_json(out / "diagnosis.json");
+  EXPECT_EQ(k["verdict"], j["verdict"]);
+  EXPECT_EQ(k["misfit_before"], j["misfit_before"]);
+  EXPECT_EQ(k["accepted"], j["accepted"]);
 }
 
 TEST_F(Diagnose, MalformedRecordingIsRefusedWithFileLineAndColumn) {

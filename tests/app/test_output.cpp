@@ -318,6 +318,7 @@ TEST_F(RunManifestTest, WrittenFileHoldsRunInformationAndFieldsSet) {
   EXPECT_EQ(json.at("command"), "silo dem cases/soy.prm --out runs/soy");
   EXPECT_EQ(json.at("version"), silo::app::version());
   EXPECT_EQ(json.at("git_commit"), silo::app::git_commit());
+  EXPECT_EQ(json.at("dem_engine"), silo::app::dem_engine());
   const std::regex iso8601(R"(\d{4}-\d{2}-\d{2}T\d{2}:\d{2}:\d{2}Z)");
   const std::string start = json.at("start_time");
   const std::string end = json.at("end_time");

@@ -48,9 +48,10 @@ struct SiloDemModel {
 };
 SiloDemModel build_silo_dem_model(const CaseParameters& params);
 
-/// The silo commit that wrote a run's checkpoint (dem/checkpoint.bin): only that build may resume
-/// it. Throws dem::CheckpointError for a file that is not a `silo dem` checkpoint.
-std::string dem_checkpoint_commit(const std::filesystem::path& checkpoint_file);
+/// The DEM engine (dem_engine(), version.hpp) of the build that wrote a run's checkpoint
+/// (dem/checkpoint.bin): only a build of that engine may resume it. Throws dem::CheckpointError for
+/// a file that is not a `silo dem` checkpoint.
+std::string dem_checkpoint_engine(const std::filesystem::path& checkpoint_file);
 
 /// Where a run's deck (its manifest.json's "parameters") differs from `deck` (a deck's as_parsed) in
 /// an entry that can change the results: "Section/Entry: how"; empty when they agree. Run/Threads,

@@ -32,6 +32,9 @@ struct DiagnoseOptions {
   unsigned int threads = 0;             ///< OpenMP threads of each run (0: the deck's)
   std::vector<std::string> candidates;  ///< the catalogue's names to weigh (empty: all)
   int fit_evaluations = 6;              ///< NLopt's budget for a physics candidate (each: `seeds` runs)
+  /// Wall-clock seconds between the runs' checkpoints (0: none): a diagnosis stopped and given the
+  /// same OUT again keeps its finished runs and resumes its stopped one.
+  double checkpoint_interval_s = 600.0;
   std::string command_line;
 };
 
