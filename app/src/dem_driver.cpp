@@ -472,8 +472,11 @@ int run_dem_case(const CaseParameters& params, const DemRunOptions& options) {
   std::filesystem::create_directories(dem_dir);
   const OutputFolderLock lock(dem_dir / "run.lock");
   if (!resume) {
-    // A checkpoint of an earlier run in a folder reused with --force belongs to that run.
-    for (const char* stale : {"checkpoint.bin", "checkpoint.bin.partial"}) {
+    // A checkpoint of an earlier run in a folder reused with --force belongs to that run, and so
+    // do its summary (which would call this run finished while it is stopped) and its series (which
+    // would sit beside this run's FILE.partial until it finishes).
+    for (const char* stale : {"checkpoint.bin", "checkpoint.bin.partial", "summary.json", "mass.csv",
+                              "wall_sensors.csv", "wall_loads.csv", "rest_wall_profile.csv"}) {
       if (std::filesystem::remove(dem_dir / stale))
         std::cerr << "silo: removed the earlier run's dem/" << stale << " (--force)\n";
     }
