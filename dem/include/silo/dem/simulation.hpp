@@ -41,7 +41,7 @@ struct SimulationSettings {
   Vec3 domain_max_m = Vec3(1.0, 1.0, 1.0);
   NormalTangentialLaw normal_tangential_law = NormalTangentialLaw::hertz_mindlin;
   RollingResistanceModel rolling_resistance = RollingResistanceModel::constant_torque;
-  double rolling_damping_ratio = 0.3;      ///< type C only
+  double rolling_damping_ratio = 0.3;  ///< type C only
   /// Local normal compliance of every wall behind a sphere's contact, m/N (its deflection under a
   /// point load per newton, in series with the Hertz spring: contact/wall_compliance.hpp); 0: rigid.
   double wall_compliance_m_per_N = 0.0;
