@@ -27,6 +27,7 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -495,6 +496,58 @@ std::vector<std::string> diagnosis_catalogue_names() {
           "load_cell", "pressure_sensor", "pp_friction", "pp_rolling_friction", "density"};
 }
 
+namespace {
+
+/// One recording and the model of its condition: what the diagnosis runs and compares for it. A
+/// diagnosis of several recordings (the same beans at several orifices) keeps each one's runs in
+/// OUT/runs/NAME/ and its features as NAME:channel/window; the candidates' parameters are shared
+/// (the same beans, the same rig).
+struct Condition {
+  std::string name;  ///< the recording folder's name; empty for a diagnosis of one recording
+  fs::path recording_folder, case_file;
+  CaseParameters base;
+  Observation measured;
+  std::vector<Candidate> catalogue;  ///< this deck's: its baselines and probes come from it
+  std::unique_ptr<Runner> runner;
+  std::vector<Observation> baseline;
+  std::map<std::string, std::vector<Observation>> probe_runs;
+  std::vector<diagnosis::Mismatch> mismatches;
+
+  std::string prefix() const { return name.empty() ? std::string() : name + ":"; }
+  std::string words(const std::string& description) const {
+    return name.empty() ? description : "[" + name + "] " + description;
+  }
+  const Candidate& candidate(const std::string& n) const {
+    return *std::find_if(catalogue.begin(), catalogue.end(), [&](const Candidate& c) { return c.name == n; });
+  }
+  /// The runs of candidate `n` at value v: an instrument's model on the baseline runs, or runs.
+  std::vector<Observation> runs_at(const std::string& n, double v, const std::string& run_name) {
+    const Candidate& c = candidate(n);
+    std::vector<Observation> runs;
+    if (c.apply_to_observation) {
+      for (const auto& o : baseline) runs.push_back(c.apply_to_observation(o, v));
+    } else {
+      CaseParameters p = base;
+      c.apply_to_case(p, v);
+      runs = runner->run(run_name, p);
+    }
+    return runs;
+  }
+};
+
+/// The simulated features of every condition's runs (runs[k] of condition k), keyed by condition.
+std::map<std::string, double> features_of(const std::vector<Condition>& conditions,
+                                          const std::vector<std::vector<Observation>>& runs,
+                                          const diagnosis::LocateOptions& locate) {
+  std::map<std::string, double> f;
+  for (std::size_t k = 0; k < conditions.size(); ++k)
+    for (const auto& [key, value] : simulated_features(conditions[k].measured, runs[k], locate))
+      f[conditions[k].prefix() + key] = value;
+  return f;
+}
+
+}  // namespace
+
 int run_diagnose(const DiagnoseOptions& options) {
   // Everything that can fail on input fails before anything is written.
   for (const auto& name : options.candidates) {
@@ -506,96 +559,142 @@ int run_diagnose(const DiagnoseOptions& options) {
                        "'" + name + "' is not a candidate of the catalogue (" + known + ")");
     }
   }
-  diagnosis::Recording recording;
-  try {
-    recording = diagnosis::read_recording(options.recording, wall_sensor_names());
-  } catch (const diagnosis::RecordingError& e) {
-    throw InputError(e.file().string(), unsigned(e.line()),
-                     e.column() > 0 ? "column " + std::to_string(e.column()) : "", e.what());
+  if (options.recordings.empty()) throw InputError("--recording", 0, "", "no recording given");
+  if (!options.case_files.empty() && options.case_files.size() != options.recordings.size())
+    throw InputError("--case", 0, "",
+                     "give one --case for each --recording (" + std::to_string(options.recordings.size()) +
+                         " recordings, " + std::to_string(options.case_files.size()) + " decks), or none");
+  std::vector<Condition> conditions(options.recordings.size());
+  for (std::size_t k = 0; k < conditions.size(); ++k) {
+    Condition& c = conditions[k];
+    c.recording_folder = options.recordings[k];
+    diagnosis::Recording recording;
+    try {
+      recording = diagnosis::read_recording(c.recording_folder, wall_sensor_names());
+    } catch (const diagnosis::RecordingError& e) {
+      throw InputError(e.file().string(), unsigned(e.line()),
+                       e.column() > 0 ? "column " + std::to_string(e.column()) : "", e.what());
+    }
+    c.case_file = options.case_files.empty() ? fs::path() : options.case_files[k];
+    if (c.case_file.empty()) {
+      if (recording.condition.is_reference && !recording.condition.overrides_prm.empty() &&
+          recording.condition.overrides_prm.find("set ") != std::string::npos)
+        throw InputError(recording.condition.file.string(), 0, "",
+                         "a condition with overrides needs --case: give the model's deck");
+      c.case_file = recording.condition.case_file;
+    }
+    c.base = parse_case_file(c.case_file.string());
+    c.measured = measured_observation(recording);
+    if (conditions.size() > 1) {
+      const fs::path folder = fs::absolute(c.recording_folder).lexically_normal();
+      c.name = (folder.has_filename() ? folder : folder.parent_path()).filename().string();
+      for (std::size_t i = 0; i < k; ++i)
+        if (conditions[i].name == c.name)
+          throw InputError(c.recording_folder.string(), 0, "",
+                           "two recordings are named '" + c.name +
+                               "' (their folders' names): the runs and features are kept by it");
+    }
+    for (const auto& candidate : catalogue(c.base))
+      if (options.candidates.empty() || std::find(options.candidates.begin(), options.candidates.end(),
+                                                  public_name(candidate.name)) != options.candidates.end())
+        c.catalogue.push_back(candidate);
   }
-  fs::path case_file = options.case_file;
-  if (case_file.empty()) {
-    if (recording.condition.is_reference && !recording.condition.overrides_prm.empty() &&
-        recording.condition.overrides_prm.find("set ") != std::string::npos)
-      throw InputError(recording.condition.file.string(), 0, "",
-                       "a condition with overrides needs --case: give the model's deck");
-    case_file = recording.condition.case_file;
-  }
-  const CaseParameters base = parse_case_file(case_file.string());
-  const Observation measured = measured_observation(recording);
+  // The candidates weighed: those of the first deck's catalogue that every deck has (shape only for
+  // sphere baselines); their ranges and baselines are the first deck's.
+  std::vector<Candidate> cat;
+  for (const auto& candidate : conditions.front().catalogue)
+    if (std::all_of(conditions.begin(), conditions.end(), [&](const Condition& c) {
+          return std::any_of(c.catalogue.begin(), c.catalogue.end(),
+                             [&](const Candidate& x) { return x.name == candidate.name; });
+        }))
+      cat.push_back(candidate);
   prepare_output_directory(options.output_directory, options.force);
   const auto started = std::chrono::steady_clock::now();
+  for (auto& c : conditions)
+    c.runner = std::make_unique<Runner>(options, c.name.empty() ? options.output_directory / "runs"
+                                                                : options.output_directory / "runs" / c.name);
+  auto run_count = [&] {
+    unsigned int n = 0;
+    for (const auto& c : conditions) n += c.runner->count();
+    return n;
+  };
 
-  std::vector<Candidate> all = catalogue(base);
-  std::vector<Candidate> cat;
-  for (const auto& c : all)
-    if (options.candidates.empty() || std::find(options.candidates.begin(), options.candidates.end(),
-                                                public_name(c.name)) != options.candidates.end())
-      cat.push_back(c);
-
-  Runner runner(options, options.output_directory / "runs");
   diagnosis::LocateOptions locate;
   // 1-2. The baseline and what it misses. Three seeds know their own scatter poorly (Student's t
   // with 2 degrees of freedom), so the location is made twice: a screen on the baseline alone, and,
   // where the screen sees a difference of |t| >= the threshold, the location again once the paired
   // runs are in, their scatter pooled with the baseline's (LocateOptions::scatter_groups).
-  const std::vector<Observation> baseline = runner.run("baseline", base);
-  const std::vector<diagnosis::Mismatch> screen = diagnosis::locate_mismatches(measured, baseline, locate);
-  const bool worth_probing = std::any_of(screen.begin(), screen.end(), [&](const diagnosis::Mismatch& m) {
-    const double relative = m.simulated != 0.0 ? (m.measured - m.simulated) / std::abs(m.simulated) : 0.0;
-    return m.significant || (m.channel != "jam" && std::abs(m.t) >= locate.z_threshold &&
-                             std::abs(relative) >= locate.min_relative_difference);
-  });
+  bool worth_probing = false;
+  for (auto& c : conditions) {
+    c.baseline = c.runner->run("baseline", c.base);
+    c.mismatches = diagnosis::locate_mismatches(c.measured, c.baseline, locate);
+    worth_probing =
+        worth_probing || std::any_of(c.mismatches.begin(), c.mismatches.end(), [&](const auto& m) {
+          const double relative =
+              m.simulated != 0.0 ? (m.measured - m.simulated) / std::abs(m.simulated) : 0.0;
+          return m.significant || (m.channel != "jam" && std::abs(m.t) >= locate.z_threshold &&
+                                   std::abs(relative) >= locate.min_relative_difference);
+        });
+  }
 
   // 3a. Paired runs (the same seeds) at each candidate's probe; an instrument's probe is its model
   // on the baseline runs.
-  std::map<std::string, std::vector<Observation>> probe_runs;
-  diagnosis::LocateOptions pooled = locate;
-  for (const auto& c : cat) {
+  std::vector<diagnosis::LocateOptions> pooled(conditions.size(), locate);
+  for (const auto& candidate : cat) {
     if (!worth_probing) break;
-    std::vector<Observation> runs;
-    if (c.apply_to_observation) {
-      for (const auto& o : baseline) runs.push_back(c.apply_to_observation(o, c.probe));
-    } else {
-      CaseParameters p = base;
-      c.apply_to_case(p, c.probe);
-      runs = runner.run(c.name, p);
-      pooled.scatter_groups.push_back(runs);  // (an instrument's are the baseline's: not new scatter)
+    for (std::size_t k = 0; k < conditions.size(); ++k) {
+      Condition& c = conditions[k];
+      const Candidate& own = c.candidate(candidate.name);
+      std::vector<Observation> runs = c.runs_at(own.name, own.probe, own.name);
+      // (an instrument's are the baseline's: not new scatter)
+      if (!own.apply_to_observation) pooled[k].scatter_groups.push_back(runs);
+      c.probe_runs[own.name] = std::move(runs);
     }
-    probe_runs[c.name] = std::move(runs);
   }
-  const std::vector<diagnosis::Mismatch> mismatches =
-      worth_probing ? diagnosis::locate_mismatches(measured, baseline, pooled) : screen;
+  if (worth_probing)
+    for (std::size_t k = 0; k < conditions.size(); ++k)
+      conditions[k].mismatches =
+          diagnosis::locate_mismatches(conditions[k].measured, conditions[k].baseline, pooled[k]);
   bool significant = false;
+  std::size_t located = 0, significant_count = 0;
   diagnosis::FeatureSet features;
   std::vector<double> measured_v, baseline_v, noise_v;
-  for (const auto& m : mismatches) {
-    significant = significant || m.significant;
-    // (a sensor that neither the rig nor the runs saw load has no noise: it tells nothing)
-    if (m.channel == "jam" || !(m.noise_sd > 0.0)) continue;
-    features.keys.push_back(key_of(m));
-    measured_v.push_back(m.measured);
-    baseline_v.push_back(m.simulated);
-    noise_v.push_back(m.noise_sd);
-  }
+  for (const auto& c : conditions)
+    for (const auto& m : c.mismatches) {
+      significant = significant || m.significant;
+      ++located;
+      significant_count += m.significant ? 1 : 0;
+      // (a sensor that neither the rig nor the runs saw load has no noise: it tells nothing)
+      if (m.channel == "jam" || !(m.noise_sd > 0.0)) continue;
+      features.keys.push_back(c.prefix() + key_of(m));
+      measured_v.push_back(m.measured);
+      baseline_v.push_back(m.simulated);
+      noise_v.push_back(m.noise_sd);
+    }
   features.measured = Eigen::Map<Eigen::VectorXd>(measured_v.data(), Eigen::Index(measured_v.size()));
   features.baseline = Eigen::Map<Eigen::VectorXd>(baseline_v.data(), Eigen::Index(baseline_v.size()));
   features.noise_sd = Eigen::Map<Eigen::VectorXd>(noise_v.data(), Eigen::Index(noise_v.size()));
-  std::cout << "silo diagnose: " << mismatches.size() << " features located"
+  std::cout << "silo diagnose: " << located << " features located"
             << (worth_probing ? " (the seeds' scatter pooled over the paired runs)" : "") << ", "
-            << std::count_if(mismatches.begin(), mismatches.end(),
-                             [](const auto& m) { return m.significant; })
-            << " significant" << std::endl;
-  for (const auto& m : mismatches)
-    if (m.significant) std::cout << "silo diagnose:   " << m.description << std::endl;
+            << significant_count << " significant" << std::endl;
+  for (const auto& c : conditions)
+    for (const auto& m : c.mismatches)
+      if (m.significant) std::cout << "silo diagnose:   " << c.words(m.description) << std::endl;
 
   // 3b. The signatures on the located features.
-  const std::map<std::string, double> base_features = simulated_features(measured, baseline, locate);
+  auto baseline_runs = [&] {
+    std::vector<std::vector<Observation>> runs;
+    for (const auto& c : conditions) runs.push_back(c.baseline);
+    return runs;
+  };
+  const std::map<std::string, double> base_features = features_of(conditions, baseline_runs(), locate);
   std::vector<diagnosis::CandidateSignature> signatures;
   const bool nothing_to_explain = features.keys.empty() || !significant;
   for (const auto& c : cat) {
     if (nothing_to_explain) break;
-    const auto probe = simulated_features(measured, probe_runs.at(c.name), locate);
+    std::vector<std::vector<Observation>> runs;
+    for (const auto& condition : conditions) runs.push_back(condition.probe_runs.at(c.name));
+    const auto probe = features_of(conditions, runs, locate);
     diagnosis::CandidateSignature s{
         c.name,  c.kind, c.parameter, c.baseline,
         c.probe, c.low,  c.high,      Eigen::VectorXd::Zero(Eigen::Index(features.keys.size()))};
@@ -623,7 +722,7 @@ int run_diagnose(const DiagnoseOptions& options) {
   // noise that is lower than the physics candidate's linearised one by more than the BIC margin
   // (to be named, the physics would have to gain more than that over its own linearisation).
   std::vector<diagnosis::ModelFit> refitted;
-  std::map<std::string, std::vector<Observation>> fitted_runs;
+  std::map<std::string, std::vector<std::vector<Observation>>> fitted_runs;
   bool physics_refitted = false;
   std::vector<diagnosis::ModelFit> fit_order;
   for (const int pass : {0, 1})
@@ -651,21 +750,19 @@ int run_diagnose(const DiagnoseOptions& options) {
       refitted.push_back(g);
       continue;
     }
-    std::vector<Observation> best_runs;
+    std::vector<std::vector<Observation>> best_runs;
     double best_chi2 = std::numeric_limits<double>::infinity();
     std::vector<std::pair<double, double>> evaluations;
+    // The candidate at value v in every condition: chi^2 over all their features.
+    auto chi2_at = [&](double v, std::vector<std::vector<Observation>>& runs) {
+      std::ostringstream name;
+      name << c->name << "_" << std::setprecision(6) << v;
+      for (auto& condition : conditions) runs.push_back(condition.runs_at(c->name, v, name.str()));
+      return chi2_of(features, features_of(conditions, runs, locate));
+    };
     auto objective = [&](const std::vector<double>& x) {
-      std::vector<Observation> runs;
-      if (c->apply_to_observation) {
-        for (const auto& o : baseline) runs.push_back(c->apply_to_observation(o, x[0]));
-      } else {
-        CaseParameters p = base;
-        c->apply_to_case(p, x[0]);
-        std::ostringstream name;
-        name << c->name << "_" << std::setprecision(6) << x[0];
-        runs = runner.run(name.str(), p);
-      }
-      const double chi2 = chi2_of(features, simulated_features(measured, runs, locate));
+      std::vector<std::vector<Observation>> runs;
+      const double chi2 = chi2_at(x[0], runs);
       evaluations.emplace_back(x[0], chi2);
       if (chi2 < best_chi2) {
         best_chi2 = chi2;
@@ -686,9 +783,8 @@ int run_diagnose(const DiagnoseOptions& options) {
     if (c->apply_to_observation) {
       const auto [lo, hi] = profile_interval(
           [&](double p) {
-            std::vector<Observation> runs;
-            for (const auto& o : baseline) runs.push_back(c->apply_to_observation(o, p));
-            return chi2_of(features, simulated_features(measured, runs, locate));
+            std::vector<std::vector<Observation>> runs;
+            return chi2_at(p, runs);
           },
           g.values[0], g.chi2, c->low, c->high);
       g.interval_low = {lo};
@@ -734,27 +830,37 @@ int run_diagnose(const DiagnoseOptions& options) {
   j["silo_version"] = std::string(version()) + " (commit " + git_commit() + ")";
   j["dem_engine"] = dem_engine();
   j["command"] = options.command_line;
-  j["recording"] = fs::absolute(options.recording).string();
-  j["case"] = fs::absolute(case_file).string();
+  j["recording"] = fs::absolute(conditions.front().recording_folder).string();
+  j["case"] = fs::absolute(conditions.front().case_file).string();
+  if (conditions.size() > 1) {
+    j["conditions"] = nlohmann::json::array();
+    for (const auto& c : conditions)
+      j["conditions"].push_back({{"name", c.name},
+                                 {"recording", fs::absolute(c.recording_folder).string()},
+                                 {"case", fs::absolute(c.case_file).string()},
+                                 {"runs", c.runner->count()}});
+  }
   j["seeds"] = options.seeds;
   j["verdict"] = e.verdict;
   j["criterion"] =
       "BIC = chi2 + k ln N over the located features, margin 10; fit within the noise: chi2 <= the 99 % "
       "chi-square quantile";
   j["mismatches"] = nlohmann::json::array();
-  for (const auto& m : mismatches)
-    j["mismatches"].push_back({{"channel", m.channel},
-                               {"window", m.window},
-                               {"measured", m.measured},
-                               {"simulated", m.simulated},
-                               {"simulated_sd", m.simulated_sd},
-                               {"noise_sd", m.noise_sd},
-                               {"z", m.z},
-                               {"t", m.t},
-                               {"degrees_of_freedom", m.degrees_of_freedom},
-                               {"significant", m.significant},
-                               {"unit", m.unit},
-                               {"description", m.description}});
+  for (const auto& c : conditions)
+    for (const auto& m : c.mismatches)
+      j["mismatches"].push_back({{"condition", c.name},
+                                 {"channel", m.channel},
+                                 {"window", m.window},
+                                 {"measured", m.measured},
+                                 {"simulated", m.simulated},
+                                 {"simulated_sd", m.simulated_sd},
+                                 {"noise_sd", m.noise_sd},
+                                 {"z", m.z},
+                                 {"t", m.t},
+                                 {"degrees_of_freedom", m.degrees_of_freedom},
+                                 {"significant", m.significant},
+                                 {"unit", m.unit},
+                                 {"description", c.words(m.description)}});
   j["candidates"] = nlohmann::json::array();
   for (const auto& f : e.candidates) j["candidates"].push_back(fit_json(f, cat, e.bic_before));
   if (!e.recalibration.name.empty()) j["recalibration"] = fit_json(e.recalibration, cat, e.bic_before);
@@ -764,13 +870,16 @@ int run_diagnose(const DiagnoseOptions& options) {
   j["misfit_before"] = e.chi2_before;
   j["misfit_after"] = e.chi2_after;
   j["features"] = features.keys.size();
-  j["runs"] = runner.count();
-  j["run_seconds"] = runner.seconds();
+  j["runs"] = run_count();
+  double run_seconds = 0.0;
+  for (const auto& c : conditions) run_seconds += c.runner->seconds();
+  j["run_seconds"] = run_seconds;
   j["wall_clock_s"] = seconds;
   if (e.verdict == "unexplained") {
     std::string where;
-    for (const auto& m : mismatches)
-      if (m.significant) where += (where.empty() ? "" : "; ") + m.description;
+    for (const auto& c : conditions)
+      for (const auto& m : c.mismatches)
+        if (m.significant) where += (where.empty() ? "" : "; ") + c.words(m.description);
     j["unexplained"] =
         "unexplained mismatch in " + (where.empty() ? std::string("the misfit as a whole") : where);
   }
@@ -778,11 +887,12 @@ int run_diagnose(const DiagnoseOptions& options) {
                    [&](std::ostream& out) { out << j.dump(2) << "\n"; });
   write_atomically(options.output_directory / "mismatches.csv", [&](std::ostream& out) {
     out << "channel,window,measured,simulated,simulated_sd,noise_sd,z,t,degrees_of_freedom,significant,"
-           "unit\n";
-    for (const auto& m : mismatches)
-      out << m.channel << "," << m.window << "," << m.measured << "," << m.simulated << "," << m.simulated_sd
-          << "," << m.noise_sd << "," << m.z << "," << m.t << "," << m.degrees_of_freedom << ","
-          << (m.significant ? "yes" : "no") << "," << m.unit << "\n";
+           "unit,condition\n";
+    for (const auto& c : conditions)
+      for (const auto& m : c.mismatches)
+        out << m.channel << "," << m.window << "," << m.measured << "," << m.simulated << ","
+            << m.simulated_sd << "," << m.noise_sd << "," << m.z << "," << m.t << "," << m.degrees_of_freedom
+            << "," << (m.significant ? "yes" : "no") << "," << m.unit << "," << c.name << "\n";
   });
   write_atomically(options.output_directory / "candidates.csv", [&](std::ostream& out) {
     out << "name,kind,parameter,value,interval_95_low,interval_95_high,chi2,bic,score,plausible,within_"
@@ -808,13 +918,19 @@ int run_diagnose(const DiagnoseOptions& options) {
       profile << series << "," << o.time_s[i] << "," << o.mass_kg[i] << "\n";
     profile << "\n\n";
   };
-  add_series(0, measured);
-  if (!baseline.empty()) add_series(1, baseline.front());
+  // (of the first recording with a load cell, or the first one)
+  std::size_t shown = 0;
+  while (shown + 1 < conditions.size() && conditions[shown].measured.time_s.empty()) ++shown;
+  const Condition& plotted = conditions[shown];
+  add_series(0, plotted.measured);
+  if (!plotted.baseline.empty()) add_series(1, plotted.baseline.front());
   const auto after = e.accepted.empty() ? fitted_runs.end() : fitted_runs.find(e.accepted.front().name);
-  if (after != fitted_runs.end() && !after->second.empty()) add_series(2, after->second.front());
+  if (after != fitted_runs.end() && after->second.size() > shown && !after->second[shown].empty())
+    add_series(2, after->second[shown].front());
   const Figure figure = drawer.draw(
       "load_cell",
-      "The load cell: the recording, the baseline (seed " + std::to_string(options.first_seed) +
+      "The load cell" + (plotted.name.empty() ? std::string() : " of " + plotted.name) +
+          ": the recording, the baseline (seed " + std::to_string(options.first_seed) +
           ") and, where a candidate is accepted, the fitted model",
       profile.str(),
       "set xlabel 'time since the gate opened, s'\nset ylabel 'discharged mass, kg'\nset key left top\n"
@@ -829,19 +945,23 @@ int run_diagnose(const DiagnoseOptions& options) {
           "sans-serif;max-width:60em;margin:auto}table{border-collapse:collapse}td,th{border:1px solid "
           "#999;padding:"
           "2px 6px}</style></head><body>\n<h1>Diagnosis: "
-       << html_escape(e.verdict) << "</h1>\n<p>Recording "
-       << html_escape(fs::absolute(options.recording).string()) << ", case "
-       << html_escape(fs::absolute(case_file).string()) << ", " << options.seeds << " seeds, "
-       << runner.count() << " runs. Misfit chi2 " << number_text(e.chi2_before) << " before, "
-       << number_text(e.chi2_after) << " after, over " << features.keys.size() << " features.</p>\n";
+       << html_escape(e.verdict) << "</h1>\n<p>";
+  for (const auto& c : conditions)
+    html << (c.name.empty() ? std::string() : html_escape(c.name) + ": ") << "recording "
+         << html_escape(fs::absolute(c.recording_folder).string()) << ", case "
+         << html_escape(fs::absolute(c.case_file).string()) << ". ";
+  html << options.seeds << " seeds, " << run_count() << " runs. Misfit chi2 " << number_text(e.chi2_before)
+       << " before, " << number_text(e.chi2_after) << " after, over " << features.keys.size()
+       << " features.</p>\n";
   if (j.contains("unexplained"))
     html << "<p>" << html_escape(j["unexplained"].get<std::string>()) << "</p>\n";
   html << "<h2>Mismatches</h2>\n<table><tr><th>channel</th><th>window</th><th>measured</th><th>simulated</"
           "th><th>z</th>"
           "<th>significant</th><th>in words</th></tr>\n";
-  for (const auto& m : mismatches)
-    html << html_table_row({m.channel, m.window, number_text(m.measured), number_text(m.simulated),
-                            number_text(m.z), m.significant ? "yes" : "no", m.description});
+  for (const auto& c : conditions)
+    for (const auto& m : c.mismatches)
+      html << html_table_row({m.channel, m.window, number_text(m.measured), number_text(m.simulated),
+                              number_text(m.z), m.significant ? "yes" : "no", c.words(m.description)});
   html << "</table>\n<h2>Candidates (best BIC "
           "first)</h2>\n<table><tr><th>name</th><th>kind</th><th>value</th><th>chi2"
           "</th><th>score (BIC gained)</th><th>plausible</th><th>within the noise</th></tr>\n";
@@ -871,7 +991,7 @@ int run_diagnose(const DiagnoseOptions& options) {
     for (const auto& r : e.recalibrate) std::cout << " " << r;
   }
   std::cout << " (chi2 " << number_text(e.chi2_before) << " -> " << number_text(e.chi2_after) << "; "
-            << runner.count() << " runs, " << number_text(seconds) << " s); wrote "
+            << run_count() << " runs, " << number_text(seconds) << " s); wrote "
             << (options.output_directory / "diagnosis.json").string() << " and report/index.html"
             << std::endl;
   return 0;

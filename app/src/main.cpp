@@ -196,13 +196,18 @@ int main(int argc, char** argv) {
       "diagnose",
       "Locate where a rig's recording and the simulation of its case part, name the missing physics (or the "
       "instrument, or the parameter to re-tune), fit it and show the fit improve");
-  std::string diagnose_recording, diagnose_case, diagnose_out;
+  std::vector<std::string> diagnose_recordings, diagnose_cases;
+  std::string diagnose_out;
   diagnose_cmd
-      ->add_option("--recording", diagnose_recording, "The recording folder (README: the recording format)")
+      ->add_option("--recording", diagnose_recordings,
+                   "The recording folder (README: the recording format); repeat it for several recordings of "
+                   "the same beans on the same rig, weighed together")
       ->required()
       ->check(CLI::ExistingDirectory);
   diagnose_cmd
-      ->add_option("--case", diagnose_case, "The model's case deck (default: the recording's case.prm)")
+      ->add_option("--case", diagnose_cases,
+                   "The model's case deck (default: the recording's case.prm); with several recordings, one "
+                   "for each, in their order")
       ->check(CLI::ExistingFile);
   diagnose_cmd->add_option("--out,-o", diagnose_out, "Output folder (created; must be empty unless --force)")
       ->required();
@@ -374,8 +379,8 @@ int main(int argc, char** argv) {
       return silo::app::run_conceal(conceal);
     }
     if (diagnose_cmd->parsed()) {
-      diagnose.recording = diagnose_recording;
-      diagnose.case_file = diagnose_case;
+      diagnose.recordings.assign(diagnose_recordings.begin(), diagnose_recordings.end());
+      diagnose.case_files.assign(diagnose_cases.begin(), diagnose_cases.end());
       diagnose.output_directory = diagnose_out;
       diagnose.command_line = command.str();
       return silo::app::run_diagnose(diagnose);

@@ -113,6 +113,45 @@ TEST_F(Diagnose, ConcealedLoadCellFallIsBlamedOnTheInstrument) {
   EXPECT_EQ(k["accepted"], j["accepted"]);
 }
 
+TEST_F(Diagnose, TwoRecordingsOfOneRigAreWeighedTogether) {
+  // The same concealed fall at two orifices: one drop height explains both, fitted on the features
+  // of both (keyed by recording), each recording's runs in its own folder.
+  const std::string d60 = std::string(SILO_SOURCE_DIR) + "/cases/validation/quick/soy12_d60.prm";
+  const fs::path a = conceal("d40", "--effect load_cell=0.1");
+  const fs::path b = dir_ / "d60";
+  const Result cb = run("conceal " + d60 + " --out " + b.string() + " --effect load_cell=0.1");
+  ASSERT_EQ(cb.exit_code, 0) << cb.output;
+  const fs::path out = dir_ / "both";
+  const Result r = run("diagnose --recording " + a.string() + " --recording " + b.string() + " --out " +
+                       out.string() + " --candidates load_cell,density");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const nlohmann::json j = read_json(out / "diagnosis.json");
+  ASSERT_EQ(j["conditions"].size(), 2u) << j.dump(2);
+  EXPECT_EQ(j["conditions"][0]["name"], "d40");
+  EXPECT_EQ(j["conditions"][1]["name"], "d60");
+  EXPECT_TRUE(fs::exists(out / "runs" / "d40" / "baseline" / "seed1" / "dem" / "summary.json"));
+  EXPECT_TRUE(fs::exists(out / "runs" / "d60" / "baseline" / "seed1" / "dem" / "summary.json"));
+  bool seen[2] = {false, false};
+  for (const auto& m : j["mismatches"]) {
+    seen[0] = seen[0] || m["condition"] == "d40";
+    seen[1] = seen[1] || m["condition"] == "d60";
+  }
+  EXPECT_TRUE(seen[0] && seen[1]) << j.dump(2);
+  EXPECT_EQ(j["verdict"], "missing-physics") << j.dump(2);
+  ASSERT_FALSE(j["accepted"].empty()) << j.dump(2);
+  EXPECT_EQ(j["accepted"][0]["name"], "load_cell");
+  const auto& drop = j["accepted"][0]["parameters"].begin().value();
+  EXPECT_LE(drop["interval"][0].get<double>(), 0.1) << j.dump(2);
+  EXPECT_GE(drop["interval"][1].get<double>(), 0.1) << j.dump(2);
+
+  // One deck for two recordings is ambiguous: refused before anything is written.
+  const Result ambiguous = run("diagnose --recording " + a.string() + " --recording " + b.string() +
+                               " --case " + quick_case + " --out " + (dir_ / "x").string());
+  EXPECT_EQ(ambiguous.exit_code, 2) << ambiguous.output;
+  EXPECT_NE(ambiguous.output.find("one --case for each --recording"), std::string::npos) << ambiguous.output;
+  EXPECT_FALSE(fs::exists(dir_ / "x"));
+}
+
 TEST_F(Diagnose, MalformedRecordingIsRefusedWithFileLineAndColumn) {
   const fs::path recording = dir_ / "bad";
   fs::create_directories(recording);

@@ -23,8 +23,11 @@
 namespace silo::app {
 
 struct DiagnoseOptions {
-  std::filesystem::path recording;  ///< the recording folder (diagnosis/recording.hpp)
-  std::filesystem::path case_file;  ///< the baseline model; empty: the recording's case.prm
+  /// The recording folders (diagnosis/recording.hpp): one, or several of the same beans on the
+  /// same rig (at several orifices, say), weighed together with shared candidate parameters.
+  std::vector<std::filesystem::path> recordings;
+  /// The baseline model of each recording, in the same order; empty: each recording's own case.
+  std::vector<std::filesystem::path> case_files;
   std::filesystem::path output_directory;
   bool force = false;
   unsigned int seeds = 3;               ///< seeds of the baseline and of every paired run
