@@ -27,12 +27,15 @@ endif()
 # (silo dem --resume, silo validate --resume, silo diagnose): a commit that changes only the shell
 # model or the diagnosis does not make a campaign's runs stale.
 set(engine_files "")
-foreach(pattern dem/*.hpp dem/*.cpp meshes/*.hpp meshes/*.cpp app/include/silo/app/*.hpp)
+foreach(pattern dem/*.hpp dem/*.cpp meshes/*.hpp meshes/*.cpp)
   file(GLOB_RECURSE found RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/${pattern})
   list(APPEND engine_files ${found})
 endforeach()
-list(APPEND engine_files app/src/dem_driver.cpp app/src/parameters.cpp app/src/csv_writer.cpp
-     app/src/output_directory.cpp app/src/manifest.cpp app/src/particle_vtk_writer.cpp CMakeLists.txt
+# The app's part: the driver, the deck reader, the writers, and the headers they include.
+foreach(unit dem_driver parameters csv_writer output_directory manifest particle_vtk_writer)
+  list(APPEND engine_files app/src/${unit}.cpp app/include/silo/app/${unit}.hpp)
+endforeach()
+list(APPEND engine_files app/include/silo/app/stop_signal.hpp app/include/silo/app/version.hpp CMakeLists.txt
      dem/CMakeLists.txt meshes/CMakeLists.txt cmake/SiloWarnings.cmake)
 list(SORT engine_files)
 set(engine_text "${ENGINE_FLAGS}")
