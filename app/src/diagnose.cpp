@@ -279,8 +279,7 @@ std::map<std::string, double> simulated_features(const Observation& measured,
                                                  const std::vector<Observation>& runs,
                                                  const diagnosis::LocateOptions& locate) {
   std::map<std::string, double> f;
-  for (const auto& m : diagnosis::locate_mismatches(measured, runs, locate))
-    if (m.channel != "jam") f[key_of(m)] = m.simulated;
+  for (const auto& m : diagnosis::locate_mismatches(measured, runs, locate)) f[key_of(m)] = m.simulated;
   return f;
 }
 
@@ -664,8 +663,9 @@ int run_diagnose(const DiagnoseOptions& options) {
       significant = significant || m.significant;
       ++located;
       significant_count += m.significant ? 1 : 0;
-      // (a sensor that neither the rig nor the runs saw load has no noise: it tells nothing)
-      if (m.channel == "jam" || !(m.noise_sd > 0.0)) continue;
+      // (a sensor that neither the rig nor the runs saw load has no noise: it tells nothing; the
+      // jam is weighed on its shares, mismatch.hpp)
+      if (!(m.noise_sd > 0.0)) continue;
       features.keys.push_back(c.prefix() + key_of(m));
       measured_v.push_back(m.measured);
       baseline_v.push_back(m.simulated);

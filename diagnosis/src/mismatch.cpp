@@ -264,6 +264,10 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
     m.window = "whole";
     m.measured = rig_verdict ? 1.0 : 0.0;
     m.simulated = double(sim_jammed) / double(sim_n);
+    // For the fit, a scale of the difference of the two jam shares: their binomial sd with Laplace's
+    // rule of succession (no share is known to be exactly 0 or 1 from a few discharges).
+    const double share = double(rig_jammed + sim_jammed + 1) / double(repeats + sim_n + 2);
+    m.noise_sd = std::sqrt(share * (1.0 - share) * (1.0 / repeats + 1.0 / sim_n));
     const double p = fisher_one_sided(rig_jammed, repeats, sim_jammed, sim_n, rig_verdict);
     // p >= 1/2 is no evidence either way: z = 0 there, not negative.
     m.z = (rig_verdict ? 1.0 : -1.0) * std::clamp(normal_quantile_upper(p), 0.0, 40.0);

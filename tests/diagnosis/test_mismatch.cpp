@@ -167,6 +167,8 @@ TEST(LocateMismatches, AJamTheSimulationMissesNeedsEnoughRepeatsToBeSignificant)
   EXPECT_EQ(ms[0].channel, "jam");
   EXPECT_TRUE(ms[0].significant);
   EXPECT_NEAR(ms[0].z, normal_quantile_upper(1.0 / 56.0), 1e-9);  // Fisher: C(5,5) C(3,0) / C(8,5)
+  // The fit's scale of the two shares: q = (5 + 0 + 1) / (5 + 3 + 2), sqrt(q (1 - q) (1/5 + 1/3)).
+  EXPECT_NEAR(ms[0].noise_sd, std::sqrt(0.6 * 0.4 * (0.2 + 1.0 / 3.0)), 1e-12);
   EXPECT_NE(ms[0].description.find("the rig jammed (5 of 5 repeats), the simulation flowed (0 of 3"),
             std::string::npos)
       << ms[0].description;

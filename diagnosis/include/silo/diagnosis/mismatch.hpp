@@ -25,7 +25,9 @@
 // significant when |z| >= z_threshold and the relative difference is at least min_relative_difference. A jam
 // is judged by the verdicts (a discharge jammed when at least half its runs jammed, as `silo validate` does)
 // and Fisher's exact test on jammed counts (rig: repeats, simulation: seeds), one-sided p as z = Phi^-1(1 -
-// p), significant when the verdicts differ and p <= jam_p_value.
+// p), significant when the verdicts differ and p <= jam_p_value; its noise_sd, the scale on which a fit
+// weighs the jam shares, is their binomial sd with Laplace's rule, sqrt(q (1 - q) (1/R + 1/n)), q =
+// (jammed + 1) / (R + n + 2) over the R repeats and n seeds.
 #pragma once
 
 #include <optional>
