@@ -497,6 +497,12 @@ std::vector<std::string> diagnosis_catalogue_names() {
 
 namespace {
 
+/// The smallest difference from the simulation that this feature of the recording would have shown
+/// as a significant mismatch (in the feature's unit): what a "no missing physics" cannot rule out.
+double detectable_difference(const diagnosis::Mismatch& m, const diagnosis::LocateOptions& locate) {
+  return std::max(locate.z_threshold * m.noise_sd, locate.min_relative_difference * std::abs(m.simulated));
+}
+
 /// One recording and the model of its condition: what the diagnosis runs and compares for it. A
 /// diagnosis of several recordings (the same beans at several orifices) keeps each one's runs in
 /// OUT/runs/NAME/ and its features as NAME:channel/window; the candidates' parameters are shared
@@ -680,6 +686,17 @@ int run_diagnose(const DiagnoseOptions& options) {
   for (const auto& c : conditions)
     for (const auto& m : c.mismatches)
       if (m.significant) std::cout << "silo diagnose:   " << c.words(m.description) << std::endl;
+  if (significant_count == 0) {
+    // What the recording could not have told: the smallest significant difference of each channel
+    // that carries a signal (a sensor that read only its noise is left out).
+    std::cout << "silo diagnose: the smallest differences it would have located:";
+    for (const auto& c : conditions)
+      for (const auto& m : c.mismatches)
+        if (m.channel != "jam" && m.simulated != 0.0 && m.noise_sd > 0.0)
+          std::cout << " " << c.prefix() << key_of(m) << " "
+                    << number_text(100.0 * detectable_difference(m, locate) / std::abs(m.simulated)) << " %;";
+    std::cout << std::endl;
+  }
 
   // 3b. The signatures on the located features.
   auto baseline_runs = [&] {
@@ -860,6 +877,7 @@ int run_diagnose(const DiagnoseOptions& options) {
                                  {"degrees_of_freedom", m.degrees_of_freedom},
                                  {"significant", m.significant},
                                  {"unit", m.unit},
+                                 {"detectable_difference", detectable_difference(m, locate)},
                                  {"description", c.words(m.description)}});
   j["candidates"] = nlohmann::json::array();
   for (const auto& f : e.candidates) j["candidates"].push_back(fit_json(f, cat, e.bic_before));
@@ -887,12 +905,13 @@ int run_diagnose(const DiagnoseOptions& options) {
                    [&](std::ostream& out) { out << j.dump(2) << "\n"; });
   write_atomically(options.output_directory / "mismatches.csv", [&](std::ostream& out) {
     out << "channel,window,measured,simulated,simulated_sd,noise_sd,z,t,degrees_of_freedom,significant,"
-           "unit,condition\n";
+           "unit,condition,detectable_difference\n";
     for (const auto& c : conditions)
       for (const auto& m : c.mismatches)
         out << m.channel << "," << m.window << "," << m.measured << "," << m.simulated << ","
             << m.simulated_sd << "," << m.noise_sd << "," << m.z << "," << m.t << "," << m.degrees_of_freedom
-            << "," << (m.significant ? "yes" : "no") << "," << m.unit << "," << c.name << "\n";
+            << "," << (m.significant ? "yes" : "no") << "," << m.unit << "," << c.name << ","
+            << detectable_difference(m, locate) << "\n";
   });
   write_atomically(options.output_directory / "candidates.csv", [&](std::ostream& out) {
     out << "name,kind,parameter,value,interval_95_low,interval_95_high,chi2,bic,score,plausible,within_"
@@ -957,11 +976,13 @@ int run_diagnose(const DiagnoseOptions& options) {
     html << "<p>" << html_escape(j["unexplained"].get<std::string>()) << "</p>\n";
   html << "<h2>Mismatches</h2>\n<table><tr><th>channel</th><th>window</th><th>measured</th><th>simulated</"
           "th><th>z</th>"
-          "<th>significant</th><th>in words</th></tr>\n";
+          "<th>significant</th><th>smallest it would locate</th><th>in words</th></tr>\n";
   for (const auto& c : conditions)
     for (const auto& m : c.mismatches)
       html << html_table_row({m.channel, m.window, number_text(m.measured), number_text(m.simulated),
-                              number_text(m.z), m.significant ? "yes" : "no", c.words(m.description)});
+                              number_text(m.z), m.significant ? "yes" : "no",
+                              number_text(detectable_difference(m, locate)) + " " + m.unit,
+                              c.words(m.description)});
   html << "</table>\n<h2>Candidates (best BIC "
           "first)</h2>\n<table><tr><th>name</th><th>kind</th><th>value</th><th>chi2"
           "</th><th>score (BIC gained)</th><th>plausible</th><th>within the noise</th></tr>\n";
