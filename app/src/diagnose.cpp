@@ -283,7 +283,6 @@ std::map<std::string, double> simulated_features(const Observation& measured,
   return f;
 }
 
-/// Whether DIR holds a finished `silo dem` run of this build of the deck `p`.
 /// What an earlier diagnosis left of one run in its folder: nothing usable, a finished run of this
 /// DEM engine and deck (kept), or a stopped one with a checkpoint of both (resumed).
 enum class EarlierRun { none, finished, stopped };
@@ -737,10 +736,14 @@ int run_diagnose(const DiagnoseOptions& options) {
   // physics candidate (runs at trial values), from the linearised value. The physics refit costs
   // some fifteen runs; it is skipped where a refitted instrument already leaves a misfit within the
   // noise that is lower than the physics candidate's linearised one by more than the BIC margin
-  // (to be named, the physics would have to gain more than that over its own linearisation).
+  // (to be named, the physics would have to gain more than that over its own linearisation). Where
+  // the refitted physics is still outside the noise, the next one is refitted too (two at most): the
+  // linearisation ranks them from one probe each, and an effect that is far from linear at the probe
+  // may rank second.
   std::vector<diagnosis::ModelFit> refitted;
   std::map<std::string, std::vector<std::vector<Observation>>> fitted_runs;
-  bool physics_refitted = false;
+  bool physics_refitted = false;  // no more physics refits
+  int physics_refits = 0;
   std::vector<diagnosis::ModelFit> fit_order;
   for (const int pass : {0, 1})
     for (const auto& f : linear.candidates)
@@ -817,7 +820,7 @@ int run_diagnose(const DiagnoseOptions& options) {
         g.chi2 <= diagnosis::chi_square_quantile(0.99, std::max<std::size_t>(features.keys.size(), 2) - 1);
     refitted.push_back(g);
     fitted_runs[c->name] = best_runs;
-    if (c->kind == CandidateKind::physics) physics_refitted = true;
+    if (c->kind == CandidateKind::physics) physics_refitted = g.within_noise || ++physics_refits >= 2;
     std::cout << "silo diagnose: fitted " << public_name(c->name) << " (" << c->parameter
               << ") = " << number_text(g.values[0]) << ", chi2 " << number_text(g.chi2) << " (linearised "
               << number_text(f.chi2) << "; " << result.evaluations << " evaluations, " << result.stop_reason
