@@ -26,6 +26,15 @@ int main(int argc, char** argv) {
   app.require_subcommand(0, 1);
   app.set_version_flag(
       "--version", std::string("silo ") + silo::app::version() + " (commit " + silo::app::git_commit() + ")");
+  // The engine's identity alone: two binaries that print the same run a deck to the same files, so
+  // their finished runs may be shared (bench/diagnosis-campaign keys its pool of runs by it).
+  app.add_flag_callback(
+      "--dem-engine",
+      [] {
+        std::cout << silo::app::dem_engine() << "\n";
+        throw CLI::Success();
+      },
+      "Print the DEM engine's identity (the hash runs are kept and resumed by) and exit");
 
   auto* params_cmd = app.add_subcommand("params", "Print the documented template of a case deck (.prm)");
 

@@ -298,7 +298,13 @@ def diagnosis_decks():
     parameters, since a reduced charge's rate is not the 7 kg bed's (cases/validation/README.md, step 3).
     Not in cases/validation/, whose every deck `silo validate --cases` takes."""
     props, cal = properties(), validation_parameters()
-    return {f"soy60_d{o}_sphere.prm": deck(60, o, props[60], calibrated=cal[60], sphere=True) for o in (40, 50, 60)}
+    out = {f"soy60_d{o}_sphere.prm": deck(60, o, props[60], calibrated=cal[60], sphere=True) for o in (40, 50, 60)}
+    # The 40 mm jam alone on a reduced charge (cases/recordings/study60_d40_jam): whether the beans
+    # arch over the orifice when it opens is settled at the orifice, which a reduced charge's bed
+    # loads as the 7 kg bed does once Janssen's saturation has set in; the rate is not held to it.
+    out["reduced/soy60_d40_sphere.prm"] = deck(60, 40, props[60], calibrated=cal[60], sphere=True,
+                                               fill_count=REDUCED_FILL_COUNT)
+    return out
 
 
 def main():
@@ -309,10 +315,11 @@ def main():
             (VALIDATION / name).parent.mkdir(parents=True, exist_ok=True)
             (VALIDATION / name).write_text(text)
         print(f"wrote {len(written)} decks in {VALIDATION}")
-        DIAGNOSIS.mkdir(exist_ok=True)
-        for name, text in diagnosis_decks().items():
+        diagnosis = diagnosis_decks()
+        for name, text in diagnosis.items():
+            (DIAGNOSIS / name).parent.mkdir(parents=True, exist_ok=True)
             (DIAGNOSIS / name).write_text(text)
-        print(f"wrote 3 decks in {DIAGNOSIS}")
+        print(f"wrote {len(diagnosis)} decks in {DIAGNOSIS}")
         return
     if sys.argv[1:]:
         sys.exit("usage: make_decks.py [--validation]")

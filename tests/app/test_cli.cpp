@@ -339,6 +339,10 @@ TEST_F(SiloCli, AResumeWithAnotherDeckOrWithoutACheckpointIsRefused) {
   {
     const std::string engine = nlohmann::json::parse(read(out / "manifest.json")).at("dem_engine");
     ASSERT_EQ(engine.size(), 12u);
+    // silo --dem-engine prints the identity its runs record (the key of a shared pool of runs).
+    const Result printed = run("--dem-engine");
+    EXPECT_EQ(printed.exit_code, 0);
+    EXPECT_EQ(printed.output, engine + "\n");
     std::string other_build = checkpoint;
     const std::size_t where = other_build.find(engine);
     ASSERT_NE(where, std::string::npos);

@@ -248,4 +248,14 @@ TEST(StudyRecordings, The60PercentRecordingsCarryTheTablesOutcomes) {
     ++checked;
   }
   EXPECT_EQ(checked, 3);
+
+  // The 40 mm jam alone, on the reduced charge of the same condition.
+  const auto jam = read_recording(source / "cases" / "recordings" / "study60_d40_jam");
+  EXPECT_EQ(jam.condition.case_file.parent_path().filename().string(), "reduced");
+  EXPECT_EQ(jam.condition.case_file.filename().string(), "soy60_d40.prm");
+  EXPECT_TRUE(fs::exists(jam.condition.case_file)) << jam.condition.case_file;
+  ASSERT_TRUE(jam.outcomes.jammed);
+  EXPECT_TRUE(*jam.outcomes.jammed);
+  EXPECT_EQ(jam.outcomes.repeats, 5);
+  EXPECT_FALSE(jam.outcomes.flow_rate_kg_s || jam.outcomes.discharge_time_s || jam.outcomes.mfi);
 }
