@@ -798,8 +798,13 @@ int run_diagnose(const DiagnoseOptions& options) {
     g.values = {result.parameters[0]};
     g.chi2 = result.objective;
     g.bic = diagnosis::bic(g.chi2, c->switches_model ? 2 : 1, std::size_t(features.keys.size()));
+    for (const auto& [value, chi2] : evaluations)
+      std::cout << "silo diagnose:   " << public_name(c->name) << " at " << number_text(value) << ": chi2 "
+                << number_text(chi2) << std::endl;
     // The interval from chi^2 itself, not from the probe's linearisation: the profile for an
-    // instrument (no runs needed), the parabola through the fit's evaluations for physics.
+    // instrument (no runs needed); for physics the hull of the parabola through the fit's
+    // evaluations nearest the minimum and of the profile of all of them, the baseline's among them
+    // (its runs are the candidate's at the baseline value), within the plausible range.
     if (c->apply_to_observation) {
       const auto [lo, hi] = profile_interval(
           [&](double p) {
@@ -809,9 +814,16 @@ int run_diagnose(const DiagnoseOptions& options) {
           g.values[0], g.chi2, c->low, c->high);
       g.interval_low = {lo};
       g.interval_high = {hi};
-    } else if (const auto half = parabola_half_interval(evaluations, g.values[0])) {
-      g.interval_low = {g.values[0] - *half};
-      g.interval_high = {g.values[0] + *half};
+    } else {
+      std::vector<std::pair<double, double>> profile = evaluations;
+      if (!c->switches_model) profile.emplace_back(c->baseline, linear.chi2_before);
+      auto [lo, hi] = diagnosis::evaluated_profile_interval(profile, g.values[0], g.chi2, c->low, c->high);
+      if (const auto half = parabola_half_interval(evaluations, g.values[0])) {
+        lo = std::max(std::min(lo, g.values[0] - *half), c->low);
+        hi = std::min(std::max(hi, g.values[0] + *half), c->high);
+      }
+      g.interval_low = {lo};
+      g.interval_high = {hi};
     }
     const auto [lo, hi] = interval_of(g, 0);
     g.plausible = g.values[0] >= c->low && g.values[0] <= c->high &&

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <exception>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 namespace silo::diagnosis {
@@ -109,6 +110,35 @@ FitResult minimise(const std::function<double(const std::vector<double>&)>& f, s
   result.objective = objective.best;
   result.evaluations = objective.evaluations;
   return result;
+}
+
+std::pair<double, double> evaluated_profile_interval(std::vector<std::pair<double, double>> evaluations,
+                                                     double best, double chi2_min, double low, double high) {
+  const double level = chi2_min + 3.84;
+  std::sort(evaluations.begin(), evaluations.end());
+  auto edge = [&](bool upward) {
+    double inside = best, inside_chi2 = chi2_min;
+    const auto visit = [&](const std::pair<double, double>& e) {
+      if (e.second > level) {
+        const double t = (level - inside_chi2) / (e.second - inside_chi2);
+        return std::optional<double>(inside + std::clamp(t, 0.0, 1.0) * (e.first - inside));
+      }
+      inside = e.first;
+      inside_chi2 = e.second;
+      return std::optional<double>();
+    };
+    if (upward) {
+      for (const auto& e : evaluations)
+        if (e.first > best)
+          if (const auto x = visit(e)) return *x;
+      return high;
+    }
+    for (auto it = evaluations.rbegin(); it != evaluations.rend(); ++it)
+      if (it->first < best)
+        if (const auto x = visit(*it)) return *x;
+    return low;
+  };
+  return {edge(false), edge(true)};
 }
 
 }  // namespace silo::diagnosis

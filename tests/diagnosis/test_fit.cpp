@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 using namespace silo::diagnosis;
 
@@ -56,4 +58,25 @@ TEST(Minimise, KeepsToItsBudgetAndPassesOnTheObjectivesError) {
   unknown.algorithm = "gradient descent";
   EXPECT_THROW(minimise([](const std::vector<double>&) { return 0.0; }, {0.0}, {0.0}, {1.0}, unknown),
                std::invalid_argument);
+}
+
+// The profile interval of a Gaussian likelihood, chi^2 = ((p - 2) / 0.5)^2 + 10, is 2 +- 1.96 x 0.5
+// exactly; from evaluations every 0.25 the linear interpolation between them is within a tenth.
+TEST(EvaluatedProfileInterval, OfAParabolaIsTheProfileLikelihoodsWithinItsSpacing) {
+  std::vector<std::pair<double, double>> evaluations;
+  for (double p = 0.0; p <= 4.0; p += 0.25) evaluations.emplace_back(p, std::pow((p - 2.0) / 0.5, 2) + 10.0);
+  const auto [lo, hi] = evaluated_profile_interval(evaluations, 2.0, 10.0, 0.0, 4.0);
+  EXPECT_NEAR(lo, 2.0 - 1.96 * 0.5, 0.1);
+  EXPECT_NEAR(hi, 2.0 + 1.96 * 0.5, 0.1);
+}
+
+// An effect that saturates: chi^2 30 at the baseline 0, 12 from 1 on. Below the minimum the edge
+// lies between 0 and 1 where the line reaches 12 + 3.84; above it nothing was ever worse, so the
+// interval reaches the bound: the evaluations cannot exclude a larger value.
+TEST(EvaluatedProfileInterval, OfASaturatingEffectIsOpenTowardsItsBound) {
+  const std::vector<std::pair<double, double>> evaluations{
+      {3.0, 12.0}, {0.0, 30.0}, {1.0, 12.1}, {2.0, 12.05}, {5.0, 12.2}};
+  const auto [lo, hi] = evaluated_profile_interval(evaluations, 3.0, 12.0, 0.0, 9.0);
+  EXPECT_NEAR(lo, 1.0 - (15.84 - 12.1) / (30.0 - 12.1), 1e-12);
+  EXPECT_EQ(hi, 9.0);
 }
