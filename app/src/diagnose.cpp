@@ -900,6 +900,23 @@ int run_diagnose(const DiagnoseOptions& options) {
   j["accepted"] = nlohmann::json::array();
   for (const auto& f : e.accepted) j["accepted"].push_back(fit_json(f, cat, e.bic_before));
   j["recalibrate"] = e.recalibrate;
+  // The models as good as the one named: the recordings cannot tell them apart, and say so.
+  j["rivals"] = nlohmann::json::array();
+  for (const auto& f : e.rivals) j["rivals"].push_back(fit_json(f, cat, e.bic_before));
+  if (!e.rivals.empty()) {
+    const diagnosis::ModelFit& named = e.accepted.empty() ? e.recalibration : e.accepted.front();
+    std::string named_text = e.accepted.empty() ? "the re-tuning of" : public_name(named.name);
+    if (e.accepted.empty())
+      for (const auto& r : e.recalibrate) named_text += " " + r;
+    std::string rivals_text;
+    for (const auto& f : e.rivals)
+      rivals_text +=
+          (rivals_text.empty() ? "" : ", ") + public_name(f.name) + " (BIC " + number_text(f.bic) + ")";
+    j["ambiguity"] = "as well explained by " + rivals_text + " as by " + named_text + " (BIC " +
+                     number_text(named.bic) + "), within the margin of " +
+                     number_text(diagnosis::SelectionOptions{}.bic_margin) +
+                     ": these recordings cannot tell them apart";
+  }
   j["misfit_before"] = e.chi2_before;
   j["misfit_after"] = e.chi2_after;
   j["features"] = features.keys.size();
@@ -987,8 +1004,8 @@ int run_diagnose(const DiagnoseOptions& options) {
   html << options.seeds << " seeds, " << run_count() << " runs. Misfit chi2 " << number_text(e.chi2_before)
        << " before, " << number_text(e.chi2_after) << " after, over " << features.keys.size()
        << " features.</p>\n";
-  if (j.contains("unexplained"))
-    html << "<p>" << html_escape(j["unexplained"].get<std::string>()) << "</p>\n";
+  for (const char* note : {"unexplained", "ambiguity"})
+    if (j.contains(note)) html << "<p>" << html_escape(j[note].get<std::string>()) << "</p>\n";
   html << "<h2>Mismatches</h2>\n<table><tr><th>channel</th><th>window</th><th>measured</th><th>simulated</"
           "th><th>z</th>"
           "<th>significant</th><th>smallest it would locate</th><th>in words</th></tr>\n";
@@ -1030,6 +1047,8 @@ int run_diagnose(const DiagnoseOptions& options) {
             << run_count() << " runs, " << number_text(seconds) << " s); wrote "
             << (options.output_directory / "diagnosis.json").string() << " and report/index.html"
             << std::endl;
+  if (j.contains("ambiguity"))
+    std::cout << "silo diagnose: " << j["ambiguity"].get<std::string>() << std::endl;
   return 0;
 }
 

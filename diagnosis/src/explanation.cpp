@@ -71,6 +71,17 @@ ModelFit fit_linear(const std::string& name, CandidateKind kind,
   return fit;
 }
 
+/// The candidates other than `named`, plausible and within the noise, whose BIC is within the
+/// margin of its (candidates sorted by BIC).
+std::vector<ModelFit> rivals_of(const ModelFit& named, const std::vector<ModelFit>& candidates,
+                                const SelectionOptions& options) {
+  std::vector<ModelFit> rivals;
+  for (const ModelFit& c : candidates)
+    if (c.name != named.name && c.plausible && c.within_noise && c.bic < named.bic + options.bic_margin)
+      rivals.push_back(c);
+  return rivals;
+}
+
 }  // namespace
 
 Explanation decide(double chi2_before, std::size_t n_features, bool significant_mismatch,
@@ -101,6 +112,7 @@ Explanation decide(double chi2_before, std::size_t n_features, bool significant_
       e.verdict = "missing-physics";
       e.accepted.push_back(c);
       e.chi2_after = c.chi2;
+      e.rivals = rivals_of(c, e.candidates, options);
       return e;
     }
   }
@@ -115,6 +127,7 @@ Explanation decide(double chi2_before, std::size_t n_features, bool significant_
       if (recalibration.clear_of_baseline[j]) e.recalibrate.push_back(recalibration.parameters[j]);
     if (e.recalibrate.empty()) e.recalibrate = recalibration.parameters;
     e.chi2_after = recalibration.chi2;
+    e.rivals = rivals_of(recalibration, e.candidates, options);
     return e;
   }
   e.verdict = "unexplained";

@@ -45,6 +45,8 @@ TEST_F(Diagnose, NoConcealedEffectNamesNoMissingPhysics) {
   for (const char* key :
        {"mismatches", "candidates", "accepted", "recalibrate", "misfit_before", "misfit_after"})
     EXPECT_TRUE(j.contains(key)) << key;
+  EXPECT_TRUE(j["rivals"].empty());  // nothing named, so nothing as good as it
+  EXPECT_FALSE(j.contains("ambiguity"));
   ASSERT_FALSE(j["mismatches"].empty());
   for (const auto& m : j["mismatches"])
     for (const char* key : {"channel", "window", "measured", "simulated", "z"})

@@ -82,6 +82,7 @@ TEST(Explain, AConcealedPhysicsEffectIsNamedWithItsParameter) {
   EXPECT_LT(e.accepted[0].half_interval[0], 0.2e-10);
   EXPECT_EQ(e.candidates.front().name, "cohesion");  // ranked first
   EXPECT_LT(e.chi2_after, 0.2 * e.chi2_before);
+  EXPECT_TRUE(e.rivals.empty());
 }
 
 TEST(Explain, AnInstrumentEffectIsBlamedOnTheInstrument) {
@@ -102,6 +103,7 @@ TEST(Explain, AParameterErrorIsRecalibrationNotNewPhysics) {
   EXPECT_TRUE(e.accepted.empty());
   ASSERT_EQ(e.recalibration.values.size(), 1u);  // the subset of one parameter won
   EXPECT_NEAR(e.recalibration.values[0], 938.0, e.recalibration.half_interval[0]);
+  EXPECT_TRUE(e.rivals.empty());  // distinct signatures: no other model comes near
 }
 
 TEST(Explain, ACandidateThatMimicsARetuningIsNotNamed) {
@@ -114,6 +116,10 @@ TEST(Explain, ACandidateThatMimicsARetuningIsNotNamed) {
   const Explanation e = explain(w.features, w.candidates, true);
   EXPECT_EQ(e.verdict, "recalibrate");
   EXPECT_EQ(e.recalibrate, std::vector<std::string>{"pp_friction"});
+  // ... but the user is told that cohesion explains it as well: the recordings cannot tell them apart.
+  ASSERT_EQ(e.rivals.size(), 1u);
+  EXPECT_EQ(e.rivals[0].name, "cohesion");
+  EXPECT_LT(std::abs(e.rivals[0].bic - e.recalibration.bic), SelectionOptions{}.bic_margin);
 }
 
 TEST(Explain, AnEffectNoCandidateHasIsUnexplained) {

@@ -26,6 +26,11 @@
 //                       both the baseline and the re-tuning, with its parameter inside its plausible
 //                       range and its interval clear of zero, and leaves a misfit within the noise;
 //   unexplained         anything else: no cause is named.
+// With a recalibrate or missing-physics verdict go its rivals: the other models, plausible and
+// within the noise, whose BIC is within the margin of the one named. The criterion prefers none of
+// them to it, nor it to them, by the margin: the recordings cannot tell them apart (a concealed
+// capillary cohesion and a re-tuned bean-bean friction, which on a reduced case both only slow the
+// flow, are such a pair), and a user is told so rather than left with the one name.
 // "Within the noise" is chi^2 at most the 99 % quantile of chi^2 with N - k degrees of freedom.
 #pragma once
 
@@ -93,6 +98,9 @@ struct Explanation {
   std::vector<ModelFit> accepted;        ///< the accepted candidate (missing-physics), or none
   std::vector<std::string> recalibrate;  ///< the parameters to re-tune (recalibrate)
   double chi2_after = 0.0;               ///< of the accepted model, or of the baseline
+  /// The models as good as the one named, within the margin (recalibrate or missing-physics only),
+  /// best BIC first: physics and instrument candidates, or the re-tuning ("recalibrate").
+  std::vector<ModelFit> rivals;
 };
 
 /// Fits every candidate alone and the recalibration candidates jointly (linearised, above) and
