@@ -530,6 +530,8 @@ struct Condition {
     std::vector<Observation> runs;
     if (c.apply_to_observation) {
       for (const auto& o : baseline) runs.push_back(c.apply_to_observation(o, v));
+    } else if (v == c.baseline && !c.switches_model) {
+      return baseline;  // an add-on at its baseline value is the baseline: its runs are made
     } else {
       CaseParameters p = base;
       c.apply_to_case(p, v);
@@ -763,7 +765,19 @@ int run_diagnose(const DiagnoseOptions& options) {
         physics_refitted = true;  // (the physics fit is spent: the rest keep their linearisation)
       }
     }
-    if (c == cat.end() || (c->kind == CandidateKind::physics && physics_refitted)) {
+    // A physics candidate whose linearised value lies outside its plausible range explains the
+    // residual only by running its effect backwards (less than no cohesion): the refit goes to the
+    // next one (density1260, a denser bean, ranked cohesion first at a negative liquid volume, and
+    // its refit spent eighteen runs at volumes of nothing).
+    // (At the range's end where that end is the baseline, the add-on switched off, it is no better.)
+    const bool backwards = c != cat.end() && c->kind == CandidateKind::physics && !physics_refitted &&
+                           (!(f.values[0] >= c->low && f.values[0] <= c->high) ||
+                            (f.values[0] <= c->low && c->baseline <= c->low));
+    if (backwards)
+      std::cout << "silo diagnose: " << public_name(f.name) << " not refitted: its linearised value "
+                << number_text(f.values[0]) << " lies outside its plausible range [" << number_text(c->low)
+                << ", " << number_text(c->high) << "]" << std::endl;
+    if (c == cat.end() || backwards || (c->kind == CandidateKind::physics && physics_refitted)) {
       diagnosis::ModelFit g = f;
       if (c != cat.end() && c->switches_model)
         g.bic = diagnosis::bic(g.chi2, 2, std::size_t(features.keys.size()));
