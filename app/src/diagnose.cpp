@@ -216,6 +216,8 @@ Observation read_run(const fs::path& run) {
   in >> s;
   Observation o;
   o.jammed = json_fields::flag(s, "jammed");
+  const double charged = json_fields::num(s, "charged_mass_kg");
+  if (charged > 0.0) o.discharged_fraction = json_fields::num(s, "discharged_kg") / charged;
   const double mfi = json_fields::num(s, "mfi");
   if (std::isfinite(mfi) && mfi > 0.0) o.mfi = mfi;
   const auto load_cell = coupling::read_numeric_csv(dem / "mass.csv");
@@ -260,6 +262,8 @@ Observation measured_observation(const diagnosis::Recording& r) {
   }
   const auto& m = r.outcomes;
   if (m.jammed) o.jammed = *m.jammed;
+  // A discharge that did not flow at all left its whole charge before the jam.
+  if (m.jammed.value_or(false) && m.flow_class.value_or("") == "no-flow") o.discharged_fraction = 0.0;
   o.flow_rate_kg_s = m.flow_rate_kg_s;
   o.flow_rate_sd_kg_s = m.flow_rate_sd_kg_s;
   o.discharge_time_s = m.discharge_time_s;

@@ -6,6 +6,7 @@
 #include <limits>
 #include <map>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 namespace silo::diagnosis {
@@ -237,6 +238,64 @@ std::optional<double> flow_rate_over(const Observation& o, double begin_s, doubl
   return sxy / sxx;
 }
 
+namespace {
+
+/// When the rig and the seeds that jammed did (mismatch.hpp, jam_onset): the shares of the charge
+/// discharged before the jam, the seeds' scatter (pooled over the other groups' jammed runs) as one
+/// discharge's. None where fewer than one seed jammed with its share known.
+std::optional<Mismatch> jam_onset(double rig_share, int repeats, const std::vector<Observation>& simulated,
+                                  const LocateOptions& options) {
+  auto shares_of = [](const std::vector<Observation>& runs) {
+    std::vector<double> v;
+    for (const auto& s : runs)
+      if (s.jammed.value_or(false) && s.discharged_fraction) v.push_back(*s.discharged_fraction);
+    return v;
+  };
+  const std::vector<double> values = shares_of(simulated);
+  if (values.empty()) return std::nullopt;
+  const double n = double(values.size()), sim_mean = mean(values);
+  double sum_sq = 0.0, dof = n - 1.0;
+  for (const double v : values) sum_sq += (v - sim_mean) * (v - sim_mean);
+  for (const auto& group : options.scatter_groups) {
+    const std::vector<double> g = shares_of(group);
+    if (g.size() < 2) continue;
+    const double gm = mean(g);
+    for (const double v : g) sum_sq += (v - gm) * (v - gm);
+    dof += double(g.size()) - 1.0;
+  }
+  const double sd = dof > 0.0 ? std::sqrt(sum_sq / dof) : 0.0;
+  Mismatch m;
+  m.channel = "jam_onset";
+  m.window = "whole";
+  m.measured = rig_share;
+  m.simulated = sim_mean;
+  m.simulated_sd = sd;
+  const double noise = std::max(sd * std::sqrt(1.0 / n + 1.0 / double(repeats)), 1e-9);
+  m.t = (rig_share - sim_mean) / noise;
+  m.z = m.t;
+  m.noise_sd = noise;
+  if (sd > 0.0 && dof >= 1.0) {
+    m.degrees_of_freedom = dof;  // the variance is the seeds' alone
+    auto z_of = [&](double tt) {
+      return std::min(normal_quantile_upper(std::max(student_t_upper(std::abs(tt), dof), 1e-300)), 37.0);
+    };
+    m.z = (m.t < 0.0 ? -1.0 : 1.0) * z_of(m.t);
+    const double probe = std::max(std::abs(m.t), 1e-3);
+    m.noise_sd = noise * probe / z_of(probe);
+  }
+  // The relative difference against the whole charge: a jam at the opening is 0 of it.
+  m.significant = std::abs(m.z) >= options.z_threshold &&
+                  std::abs(rig_share - sim_mean) >= options.min_relative_difference;
+  std::ostringstream words;
+  words << "the rig jammed after " << number(100.0 * rig_share, 2) << " % of its charge"
+        << (rig_share == 0.0 ? " (no flow when opened)" : "") << ", the simulation after "
+        << number(100.0 * sim_mean, 2) << " % (z = " << number(m.z, 2) << ")";
+  m.description = words.str();
+  return m;
+}
+
+}  // namespace
+
 std::vector<Mismatch> locate_mismatches(const Observation& measured,
                                         const std::vector<Observation>& simulated,
                                         const LocateOptions& options) {
@@ -278,6 +337,9 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
           << " of " << sim_n << " seeds jammed; one-sided Fisher p = " << number(p, 2) << ")";
     m.description = words.str();
     out.push_back(m);
+    if (rig_verdict && sim_verdict && measured.discharged_fraction)
+      if (const auto onset = jam_onset(*measured.discharged_fraction, repeats, simulated, options))
+        out.push_back(*onset);
     if (rig_verdict != sim_verdict || rig_verdict) return out;
   } else if (sim_verdict) {
     return out;  // the simulation jammed and the recording does not say: no rate to compare

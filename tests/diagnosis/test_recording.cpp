@@ -257,5 +257,6 @@ TEST(StudyRecordings, The60PercentRecordingsCarryTheTablesOutcomes) {
   ASSERT_TRUE(jam.outcomes.jammed);
   EXPECT_TRUE(*jam.outcomes.jammed);
   EXPECT_EQ(jam.outcomes.repeats, 5);
+  EXPECT_EQ(jam.outcomes.flow_class.value_or(""), "no-flow");  // nothing discharged before the jam
   EXPECT_FALSE(jam.outcomes.flow_rate_kg_s || jam.outcomes.discharge_time_s || jam.outcomes.mfi);
 }

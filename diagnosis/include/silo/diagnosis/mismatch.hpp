@@ -27,7 +27,11 @@
 // and Fisher's exact test on jammed counts (rig: repeats, simulation: seeds), one-sided p as z = Phi^-1(1 -
 // p), significant when the verdicts differ and p <= jam_p_value; its noise_sd, the scale on which a fit
 // weighs the jam shares, is their binomial sd with Laplace's rule, sqrt(q (1 - q) (1/R + 1/n)), q =
-// (jammed + 1) / (R + n + 2) over the R repeats and n seeds.
+// (jammed + 1) / (R + n + 2) over the R repeats and n seeds. Where both jammed, when they jammed is
+// compared too, where the rig says (a "no-flow" discharge: nothing left before the jam): the channel
+// jam_onset, the share of the charge discharged before the jam, over the seeds that jammed, as any
+// other feature (their scatter as one discharge's, Student's t; a jam at the opening and one after a
+// fifth of the charge are not the same arch).
 #pragma once
 
 #include <optional>
@@ -45,6 +49,9 @@ struct Observation {
   std::vector<std::vector<double>> pressure_Pa;  ///< [sensor][sample]
   std::optional<double> mfi;
   std::optional<bool> jammed;
+  /// The share of the charge discharged by the end (of a jammed discharge: before the jam); the rig's
+  /// is known where it did not flow at all (0).
+  std::optional<double> discharged_fraction;
   // Summary outcomes, for a recording that reports only a table (used where no profile is given).
   std::optional<double> flow_rate_kg_s;
   std::optional<double> flow_rate_sd_kg_s;
