@@ -116,27 +116,25 @@ std::pair<double, double> evaluated_profile_interval(std::vector<std::pair<doubl
                                                      double best, double chi2_min, double low, double high) {
   const double level = chi2_min + 3.84;
   std::sort(evaluations.begin(), evaluations.end());
+  // On each side of the minimum, the outermost evaluation at or below the level, then the line to
+  // the next one beyond it (above the level); none beyond: the bound.
   auto edge = [&](bool upward) {
+    std::vector<std::pair<double, double>> side;
+    for (const auto& e : evaluations)
+      if (upward ? e.first > best : e.first < best) side.push_back(e);
+    if (!upward) std::reverse(side.begin(), side.end());  // outward from the minimum
     double inside = best, inside_chi2 = chi2_min;
-    const auto visit = [&](const std::pair<double, double>& e) {
-      if (e.second > level) {
-        const double t = (level - inside_chi2) / (e.second - inside_chi2);
-        return std::optional<double>(inside + std::clamp(t, 0.0, 1.0) * (e.first - inside));
+    std::size_t beyond = 0;  // the first evaluation past the outermost one at or below the level
+    for (std::size_t i = 0; i < side.size(); ++i)
+      if (side[i].second <= level) {
+        inside = side[i].first;
+        inside_chi2 = side[i].second;
+        beyond = i + 1;
       }
-      inside = e.first;
-      inside_chi2 = e.second;
-      return std::optional<double>();
-    };
-    if (upward) {
-      for (const auto& e : evaluations)
-        if (e.first > best)
-          if (const auto x = visit(e)) return *x;
-      return high;
-    }
-    for (auto it = evaluations.rbegin(); it != evaluations.rend(); ++it)
-      if (it->first < best)
-        if (const auto x = visit(*it)) return *x;
-    return low;
+    if (beyond >= side.size()) return upward ? high : low;
+    const auto& out = side[beyond];
+    const double t = (level - inside_chi2) / (out.second - inside_chi2);
+    return inside + std::clamp(t, 0.0, 1.0) * (out.first - inside);
   };
   return {edge(false), edge(true)};
 }

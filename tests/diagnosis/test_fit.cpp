@@ -80,3 +80,14 @@ TEST(EvaluatedProfileInterval, OfASaturatingEffectIsOpenTowardsItsBound) {
   EXPECT_NEAR(lo, 1.0 - (15.84 - 12.1) / (30.0 - 12.1), 1e-12);
   EXPECT_EQ(hi, 9.0);
 }
+
+// A profile with the scatter of a few seeds in it: the evaluation at 3 lies above the level, the
+// one at 4 below it again, so 4 is not excluded; the edges run from the outermost evaluations
+// inside the level (1 and 4) to the next ones beyond (0 and 6).
+TEST(EvaluatedProfileInterval, IsNotCutShortByABumpOfTheScatter) {
+  const std::vector<std::pair<double, double>> evaluations{{0.0, 30.0}, {1.0, 13.0}, {2.0, 12.0},
+                                                           {3.0, 20.0}, {4.0, 14.0}, {6.0, 25.0}};
+  const auto [lo, hi] = evaluated_profile_interval(evaluations, 2.0, 12.0, 0.0, 9.0);
+  EXPECT_NEAR(lo, 1.0 - (15.84 - 13.0) / (30.0 - 13.0), 1e-12);
+  EXPECT_NEAR(hi, 4.0 + 2.0 * (15.84 - 14.0) / (25.0 - 14.0), 1e-12);
+}

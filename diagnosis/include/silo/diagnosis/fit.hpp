@@ -31,14 +31,15 @@ FitResult minimise(const std::function<double(const std::vector<double>&)>& f, s
                    const std::vector<double>& lower, const std::vector<double>& upper,
                    const FitOptions& options = {});
 
-/// The 95 % interval of a one-parameter fit from the evaluations (value, chi^2) it made: the values
-/// whose chi^2 stays within 3.84 of the minimum chi2_min at `best`, out to where the nearest
-/// evaluation on each side of the minimum rises above that level (linear between it and the last
-/// one below); a side without an evaluation above the level reaches its bound (low or high), since
-/// the evaluations made cannot exclude it. Coarse, but, unlike a parabola through the evaluations
-/// nearest the minimum, it cannot be narrowed by a bump of the simulation's scatter in chi^2, nor
-/// by a profile that flattens away from the minimum (capillary cohesion saturates with its liquid
-/// volume).
+/// The 95 % interval of a one-parameter fit from the evaluations (value, chi^2) it made: on each
+/// side of the minimum chi2_min at `best`, out to the outermost evaluation whose chi^2 is within
+/// 3.84 of the minimum, then along the line to the next evaluation beyond it to where it crosses
+/// that level; a side with no evaluation beyond reaches its bound (low or high), since the
+/// evaluations made cannot exclude it. The outermost, not the nearest: chi^2 of a few seeds has a
+/// scatter of its own, and a value whose evaluation lies inside the level is not excluded by a
+/// nearer one that lies above it. Coarse, but, unlike a parabola through the evaluations nearest
+/// the minimum, it cannot be narrowed by such a bump, nor by a profile that flattens away from the
+/// minimum (capillary cohesion saturates with its liquid volume).
 std::pair<double, double> evaluated_profile_interval(std::vector<std::pair<double, double>> evaluations,
                                                      double best, double chi2_min, double low, double high);
 
