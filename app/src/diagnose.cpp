@@ -278,6 +278,10 @@ Observation measured_observation(const diagnosis::Recording& r) {
 
 std::string key_of(const diagnosis::Mismatch& m) { return m.channel + "/" + m.window; }
 
+/// The jam and the no-flow are counts of discharges, judged by Fisher's exact test (mismatch.hpp):
+/// no t, no relative difference.
+bool judged_by_counts(const diagnosis::Mismatch& m) { return m.channel == "jam" || m.channel == "no_flow"; }
+
 /// The simulated mean of each located feature of `runs` against the recording.
 std::map<std::string, double> simulated_features(const Observation& measured,
                                                  const std::vector<Observation>& runs,
@@ -642,7 +646,7 @@ int run_diagnose(const DiagnoseOptions& options) {
         worth_probing || std::any_of(c.mismatches.begin(), c.mismatches.end(), [&](const auto& m) {
           const double relative =
               m.simulated != 0.0 ? (m.measured - m.simulated) / std::abs(m.simulated) : 0.0;
-          return m.significant || (m.channel != "jam" && std::abs(m.t) >= locate.z_threshold &&
+          return m.significant || (!judged_by_counts(m) && std::abs(m.t) >= locate.z_threshold &&
                                    std::abs(relative) >= locate.min_relative_difference);
         });
   }
@@ -697,7 +701,7 @@ int run_diagnose(const DiagnoseOptions& options) {
     std::cout << "silo diagnose: the smallest differences it would have located:";
     for (const auto& c : conditions)
       for (const auto& m : c.mismatches)
-        if (m.channel != "jam" && m.simulated != 0.0 && m.noise_sd > 0.0)
+        if (!judged_by_counts(m) && m.simulated != 0.0 && m.noise_sd > 0.0)
           std::cout << " " << c.prefix() << key_of(m) << " "
                     << number_text(100.0 * detectable_difference(m, locate) / std::abs(m.simulated)) << " %;";
     std::cout << std::endl;

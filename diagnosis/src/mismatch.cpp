@@ -240,56 +240,39 @@ std::optional<double> flow_rate_over(const Observation& o, double begin_s, doubl
 
 namespace {
 
-/// When the rig and the seeds that jammed did (mismatch.hpp, jam_onset): the shares of the charge
-/// discharged before the jam, the seeds' scatter (pooled over the other groups' jammed runs) as one
-/// discharge's. None where fewer than one seed jammed with its share known.
-std::optional<Mismatch> jam_onset(double rig_share, int repeats, const std::vector<Observation>& simulated,
-                                  const LocateOptions& options) {
-  auto shares_of = [](const std::vector<Observation>& runs) {
-    std::vector<double> v;
-    for (const auto& s : runs)
-      if (s.jammed.value_or(false) && s.discharged_fraction) v.push_back(*s.discharged_fraction);
-    return v;
-  };
-  const std::vector<double> values = shares_of(simulated);
-  if (values.empty()) return std::nullopt;
-  const double n = double(values.size()), sim_mean = mean(values);
-  double sum_sq = 0.0, dof = n - 1.0;
-  for (const double v : values) sum_sq += (v - sim_mean) * (v - sim_mean);
-  for (const auto& group : options.scatter_groups) {
-    const std::vector<double> g = shares_of(group);
-    if (g.size() < 2) continue;
-    const double gm = mean(g);
-    for (const double v : g) sum_sq += (v - gm) * (v - gm);
-    dof += double(g.size()) - 1.0;
-  }
-  const double sd = dof > 0.0 ? std::sqrt(sum_sq / dof) : 0.0;
+/// Where the rig and the seeds jammed (mismatch.hpp, no_flow): the rig's discharges that did not
+/// flow at all when opened against the seeds', Fisher's exact test as for the jam. None where no seed
+/// says how much of its charge it discharged.
+std::optional<Mismatch> no_flow(double rig_share, int repeats, const std::vector<Observation>& simulated,
+                                const LocateOptions& options) {
+  int sim_n = 0, sim_no_flow = 0;
+  double discharged = 0.0;  // the seeds' mean share before their jam, for the words
+  for (const auto& s : simulated)
+    if (s.discharged_fraction) {
+      ++sim_n;
+      discharged += *s.discharged_fraction;
+      if (s.jammed.value_or(false) && *s.discharged_fraction <= options.no_flow_share) ++sim_no_flow;
+    }
+  if (sim_n == 0) return std::nullopt;
+  const bool rig_verdict = rig_share <= options.no_flow_share;
+  const int rig_no_flow = rig_verdict ? repeats : 0;
+  const bool sim_verdict = 2 * sim_no_flow >= sim_n;
   Mismatch m;
-  m.channel = "jam_onset";
+  m.channel = "no_flow";
   m.window = "whole";
-  m.measured = rig_share;
-  m.simulated = sim_mean;
-  m.simulated_sd = sd;
-  const double noise = std::max(sd * std::sqrt(1.0 / n + 1.0 / double(repeats)), 1e-9);
-  m.t = (rig_share - sim_mean) / noise;
-  m.z = m.t;
-  m.noise_sd = noise;
-  if (sd > 0.0 && dof >= 1.0) {
-    m.degrees_of_freedom = dof;  // the variance is the seeds' alone
-    auto z_of = [&](double tt) {
-      return std::min(normal_quantile_upper(std::max(student_t_upper(std::abs(tt), dof), 1e-300)), 37.0);
-    };
-    m.z = (m.t < 0.0 ? -1.0 : 1.0) * z_of(m.t);
-    const double probe = std::max(std::abs(m.t), 1e-3);
-    m.noise_sd = noise * probe / z_of(probe);
-  }
-  // The relative difference against the whole charge: a jam at the opening is 0 of it.
-  m.significant = std::abs(m.z) >= options.z_threshold &&
-                  std::abs(rig_share - sim_mean) >= options.min_relative_difference;
+  m.measured = rig_verdict ? 1.0 : 0.0;
+  m.simulated = double(sim_no_flow) / double(sim_n);
+  const double share = double(rig_no_flow + sim_no_flow + 1) / double(repeats + sim_n + 2);
+  m.noise_sd = std::sqrt(share * (1.0 - share) * (1.0 / repeats + 1.0 / sim_n));
+  const double p = fisher_one_sided(rig_no_flow, repeats, sim_no_flow, sim_n, rig_verdict);
+  m.z = (rig_verdict ? 1.0 : -1.0) * std::clamp(normal_quantile_upper(p), 0.0, 40.0);
+  m.significant = rig_verdict != sim_verdict && p <= options.jam_p_value;
   std::ostringstream words;
-  words << "the rig jammed after " << number(100.0 * rig_share, 2) << " % of its charge"
-        << (rig_share == 0.0 ? " (no flow when opened)" : "") << ", the simulation after "
-        << number(100.0 * sim_mean, 2) << " % (z = " << number(m.z, 2) << ")";
+  words << (rig_verdict ? "the rig did not flow when opened" : "the rig flowed before it jammed") << " ("
+        << rig_no_flow << " of " << repeats << " repeats without flow), the simulation "
+        << (sim_verdict ? "did not flow either" : "flowed before it jammed") << " (" << sim_no_flow << " of "
+        << sim_n << " seeds without flow, " << number(100.0 * discharged / sim_n, 2)
+        << " % of the charge out before the jam on average; one-sided Fisher p = " << number(p, 2) << ")";
   m.description = words.str();
   return m;
 }
@@ -338,8 +321,8 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
     m.description = words.str();
     out.push_back(m);
     if (rig_verdict && sim_verdict && measured.discharged_fraction)
-      if (const auto onset = jam_onset(*measured.discharged_fraction, repeats, simulated, options))
-        out.push_back(*onset);
+      if (const auto opening = no_flow(*measured.discharged_fraction, repeats, simulated, options))
+        out.push_back(*opening);
     if (rig_verdict != sim_verdict || rig_verdict) return out;
   } else if (sim_verdict) {
     return out;  // the simulation jammed and the recording does not say: no rate to compare

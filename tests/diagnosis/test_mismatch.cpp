@@ -178,8 +178,8 @@ TEST(LocateMismatches, AJamTheSimulationMissesNeedsEnoughRepeatsToBeSignificant)
   EXPECT_FALSE(ms[0].significant);
 }
 
-// Both jammed, but the rig at the opening ("no-flow": nothing discharged) and the seeds after a
-// fifth of the charge: the onset is a feature of its own, Student's t on the seeds' scatter.
+// Both jammed, but the rig at the opening ("no-flow": nothing discharged) in its five repeats and the
+// seeds after a fifth of the charge: counted as discharges without flow, by Fisher's exact test.
 TEST(LocateMismatches, AJamAtTheOpeningIsNotAJamAfterAFifthOfTheCharge) {
   auto jammed_after = [](const std::vector<double>& shares) {
     std::vector<Observation> out;
@@ -195,41 +195,28 @@ TEST(LocateMismatches, AJamAtTheOpeningIsNotAJamAfterAFifthOfTheCharge) {
   rig.jammed = true;
   rig.discharged_fraction = 0.0;
   rig.repeats = 5;
-  const std::vector<double> shares{0.30, 0.18, 0.19};
-  auto ms = locate_mismatches(rig, jammed_after(shares));
+  auto ms = locate_mismatches(rig, jammed_after({0.30, 0.18, 0.19}));
   ASSERT_EQ(ms.size(), 2u);
   EXPECT_FALSE(find(ms, "jam", "whole")->significant);  // both jammed: the verdicts agree
-  const Mismatch* onset = find(ms, "jam_onset", "whole");
-  ASSERT_NE(onset, nullptr);
-  const double mean = (0.30 + 0.18 + 0.19) / 3.0;
-  const double sd =
-      std::sqrt((std::pow(0.30 - mean, 2) + std::pow(0.18 - mean, 2) + std::pow(0.19 - mean, 2)) / 2.0);
-  const double t = -mean / (sd * std::sqrt(1.0 / 3.0 + 1.0 / 5.0));
-  EXPECT_NEAR(onset->simulated, mean, 1e-12);
-  EXPECT_NEAR(onset->t, t, 1e-9);
-  // Student's t with 2 degrees of freedom has the tail (1 - t / sqrt(2 + t^2)) / 2 in closed form.
-  const double tail = 0.5 * (1.0 - std::abs(t) / std::sqrt(2.0 + t * t));
-  EXPECT_NEAR(onset->z, -normal_quantile_upper(tail), 1e-6);
-  EXPECT_FALSE(onset->significant);  // z about -2: three seeds know their scatter too poorly
-  EXPECT_NE(onset->description.find("no flow when opened"), std::string::npos) << onset->description;
+  const Mismatch* opening = find(ms, "no_flow", "whole");
+  ASSERT_NE(opening, nullptr);
+  EXPECT_EQ(opening->measured, 1.0);
+  EXPECT_EQ(opening->simulated, 0.0);
+  EXPECT_TRUE(opening->significant);
+  EXPECT_NEAR(opening->z, normal_quantile_upper(1.0 / 56.0), 1e-9);                 // C(5,5) C(3,0) / C(8,5)
+  EXPECT_NEAR(opening->noise_sd, std::sqrt(0.6 * 0.4 * (0.2 + 1.0 / 3.0)), 1e-12);  // as the jam's
+  EXPECT_NE(opening->description.find("the rig did not flow when opened (5 of 5"), std::string::npos)
+      << opening->description;
 
-  // Seven more groups of paired runs with the same scatter: 16 degrees of freedom, significant.
-  LocateOptions pooled;
-  for (int g = 0; g < 7; ++g) pooled.scatter_groups.push_back(jammed_after({0.25, 0.13, 0.14}));
-  ms = locate_mismatches(rig, jammed_after(shares), pooled);
-  onset = find(ms, "jam_onset", "whole");
-  ASSERT_NE(onset, nullptr);
-  EXPECT_NEAR(onset->degrees_of_freedom, 16.0, 1e-12);
-  EXPECT_TRUE(onset->significant);
-
-  // Seeds that jam at the opening too: nothing to locate.
-  ms = locate_mismatches(rig, jammed_after({0.0, 0.0, 0.0}));
-  onset = find(ms, "jam_onset", "whole");
-  ASSERT_NE(onset, nullptr);
-  EXPECT_FALSE(onset->significant);
-  // A rig that does not say when it jammed: no onset compared.
+  // Two seeds of three jam at the opening (a few beans out, under 2 % of the charge): agreement.
+  ms = locate_mismatches(rig, jammed_after({0.0, 0.015, 0.30}));
+  opening = find(ms, "no_flow", "whole");
+  ASSERT_NE(opening, nullptr);
+  EXPECT_NEAR(opening->simulated, 2.0 / 3.0, 1e-12);
+  EXPECT_FALSE(opening->significant);
+  // A rig that does not say when it jammed: no count.
   rig.discharged_fraction.reset();
-  EXPECT_EQ(find(locate_mismatches(rig, jammed_after(shares)), "jam_onset", "whole"), nullptr);
+  EXPECT_EQ(find(locate_mismatches(rig, jammed_after({0.30, 0.18, 0.19})), "no_flow", "whole"), nullptr);
 }
 
 TEST(LocateMismatches, ATableOfOutcomesIsComparedWithItsReportedScatter) {

@@ -27,11 +27,12 @@
 // and Fisher's exact test on jammed counts (rig: repeats, simulation: seeds), one-sided p as z = Phi^-1(1 -
 // p), significant when the verdicts differ and p <= jam_p_value; its noise_sd, the scale on which a fit
 // weighs the jam shares, is their binomial sd with Laplace's rule, sqrt(q (1 - q) (1/R + 1/n)), q =
-// (jammed + 1) / (R + n + 2) over the R repeats and n seeds. Where both jammed, when they jammed is
-// compared too, where the rig says (a "no-flow" discharge: nothing left before the jam): the channel
-// jam_onset, the share of the charge discharged before the jam, over the seeds that jammed, as any
-// other feature (their scatter as one discharge's, Student's t; a jam at the opening and one after a
-// fifth of the charge are not the same arch).
+// (jammed + 1) / (R + n + 2) over the R repeats and n seeds. Where both jammed and the rig says when
+// (a "no-flow" discharge: nothing left before the jam), when is compared too: the channel no_flow,
+// the share of the discharges that jammed at the opening (at most no_flow_share of the charge out)
+// against the seeds', by Fisher's exact test and weighed in the fits as the jam is. An arch at the
+// opening is not one after a fifth of the charge, and when a jam comes scatters too widely (from 3 to
+// 80 % of the charge over paired seeds) for a mean to tell them apart.
 #pragma once
 
 #include <optional>
@@ -65,6 +66,9 @@ struct LocateOptions {
   double z_threshold = 3.0;
   double min_relative_difference = 0.02;
   double jam_p_value = 0.05;
+  /// A jam with at most this share of the charge discharged did not flow at all (no_flow): a few
+  /// beans may drop before the arch closes over the orifice.
+  double no_flow_share = 0.02;
   /// The hopper's share of the charge (the barrel-empty window sits at 1 - this discharged);
   /// no barrel-empty window when absent.
   std::optional<double> hopper_mass_fraction;
