@@ -240,6 +240,25 @@ std::optional<double> flow_rate_over(const Observation& o, double begin_s, doubl
 
 namespace {
 
+/// A count of discharges, the rig's R repeats (all or none) against n seeds (the jam, the no-flow):
+/// the two shares; for the fit, a scale of their difference, their binomial sd with Laplace's rule
+/// of succession (no share is known to be exactly 0 or 1 from a few discharges); Fisher's one-sided
+/// p of the rig's count as z (p >= 1/2 is no evidence either way: z = 0 there, not negative),
+/// significant when the majorities differ and p <= jam_p_value. Returns p, for the words.
+double weigh_counts(Mismatch& m, bool rig_verdict, int repeats, int sim_count, int sim_n,
+                    const LocateOptions& options) {
+  const int rig_count = rig_verdict ? repeats : 0;
+  m.window = "whole";
+  m.measured = rig_verdict ? 1.0 : 0.0;
+  m.simulated = double(sim_count) / double(sim_n);
+  const double share = double(rig_count + sim_count + 1) / double(repeats + sim_n + 2);
+  m.noise_sd = std::sqrt(share * (1.0 - share) * (1.0 / repeats + 1.0 / sim_n));
+  const double p = fisher_one_sided(rig_count, repeats, sim_count, sim_n, rig_verdict);
+  m.z = (rig_verdict ? 1.0 : -1.0) * std::clamp(normal_quantile_upper(p), 0.0, 40.0);
+  m.significant = rig_verdict != (2 * sim_count >= sim_n) && p <= options.jam_p_value;
+  return p;
+}
+
 /// Where the rig and the seeds jammed (mismatch.hpp, no_flow): the rig's discharges that did not
 /// flow at all when opened against the seeds', Fisher's exact test as for the jam. None where no seed
 /// says how much of its charge it discharged.
@@ -259,14 +278,7 @@ std::optional<Mismatch> no_flow(double rig_share, int repeats, const std::vector
   const bool sim_verdict = 2 * sim_no_flow >= sim_n;
   Mismatch m;
   m.channel = "no_flow";
-  m.window = "whole";
-  m.measured = rig_verdict ? 1.0 : 0.0;
-  m.simulated = double(sim_no_flow) / double(sim_n);
-  const double share = double(rig_no_flow + sim_no_flow + 1) / double(repeats + sim_n + 2);
-  m.noise_sd = std::sqrt(share * (1.0 - share) * (1.0 / repeats + 1.0 / sim_n));
-  const double p = fisher_one_sided(rig_no_flow, repeats, sim_no_flow, sim_n, rig_verdict);
-  m.z = (rig_verdict ? 1.0 : -1.0) * std::clamp(normal_quantile_upper(p), 0.0, 40.0);
-  m.significant = rig_verdict != sim_verdict && p <= options.jam_p_value;
+  const double p = weigh_counts(m, rig_verdict, repeats, sim_no_flow, sim_n, options);
   std::ostringstream words;
   words << (rig_verdict ? "the rig did not flow when opened" : "the rig flowed before it jammed") << " ("
         << rig_no_flow << " of " << repeats << " repeats without flow), the simulation "
@@ -303,17 +315,7 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
     const int rig_jammed = rig_verdict ? repeats : 0;
     Mismatch m;
     m.channel = "jam";
-    m.window = "whole";
-    m.measured = rig_verdict ? 1.0 : 0.0;
-    m.simulated = double(sim_jammed) / double(sim_n);
-    // For the fit, a scale of the difference of the two jam shares: their binomial sd with Laplace's
-    // rule of succession (no share is known to be exactly 0 or 1 from a few discharges).
-    const double share = double(rig_jammed + sim_jammed + 1) / double(repeats + sim_n + 2);
-    m.noise_sd = std::sqrt(share * (1.0 - share) * (1.0 / repeats + 1.0 / sim_n));
-    const double p = fisher_one_sided(rig_jammed, repeats, sim_jammed, sim_n, rig_verdict);
-    // p >= 1/2 is no evidence either way: z = 0 there, not negative.
-    m.z = (rig_verdict ? 1.0 : -1.0) * std::clamp(normal_quantile_upper(p), 0.0, 40.0);
-    m.significant = rig_verdict != sim_verdict && p <= options.jam_p_value;
+    const double p = weigh_counts(m, rig_verdict, repeats, sim_jammed, sim_n, options);
     std::ostringstream words;
     words << (rig_verdict ? "the rig jammed" : "the rig flowed") << " (" << rig_jammed << " of " << repeats
           << " repeats), the simulation " << (sim_verdict ? "jammed" : "flowed") << " (" << sim_jammed
