@@ -5,7 +5,6 @@
 #include <algorithm>
 #include <exception>
 #include <limits>
-#include <optional>
 #include <stdexcept>
 
 namespace silo::diagnosis {
