@@ -744,9 +744,12 @@ int run_diagnose(const DiagnoseOptions& options) {
 
   // 4. The fits: every instrument (cheap: its model on the baseline runs) first, then the best
   // physics candidate (runs at trial values), from the linearised value. The physics refit costs
-  // some fifteen runs; it is skipped where a refitted instrument already leaves a misfit within the
-  // noise that is lower than the physics candidate's linearised one by more than the BIC margin
-  // (to be named, the physics would have to gain more than that over its own linearisation). Where
+  // some fifteen runs; it is skipped where a refitted instrument, or the re-tuning of the existing
+  // parameters, already leaves a misfit within the noise that is lower than the physics candidate's
+  // linearised one by more than the BIC margin (to be named, the physics would have to gain more
+  // than that over its own linearisation, and then the margin again: density1260, a plain density
+  // error the re-tuning fits to chi2 23.7, spent 36 runs refitting the wall's compliance and the
+  // size spread from linearised chi2 of 39.5 and more). Where
   // the refitted physics is still outside the noise, the next one is refitted too (two at most): the
   // linearisation ranks them from one probe each, and an effect that is far from linear at the probe
   // may rank second.
@@ -766,10 +769,15 @@ int run_diagnose(const DiagnoseOptions& options) {
       for (const auto& r : refitted)
         if (r.kind == CandidateKind::instrument && r.within_noise)
           best_instrument = std::min(best_instrument, r.chi2);
-      if (best_instrument + margin < f.chi2) {
+      const auto& retune = linear.recalibration;
+      const double best_retune = !retune.name.empty() && retune.within_noise && retune.plausible
+                                     ? retune.chi2
+                                     : std::numeric_limits<double>::infinity();
+      if (std::min(best_instrument, best_retune) + margin < f.chi2) {
         std::cout << "silo diagnose: " << public_name(f.name) << " not refitted: its linearised chi2 "
-                  << number_text(f.chi2) << " is more than the margin above a refitted instrument's "
-                  << number_text(best_instrument) << std::endl;
+                  << number_text(f.chi2) << " is more than the margin above "
+                  << (best_retune < best_instrument ? "the re-tuning's " : "a refitted instrument's ")
+                  << number_text(std::min(best_instrument, best_retune)) << std::endl;
         physics_refitted = true;  // (the physics fit is spent: the rest keep their linearisation)
       }
     }
