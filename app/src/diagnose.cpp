@@ -132,31 +132,60 @@ std::vector<Candidate> catalogue(const CaseParameters& base) {
                  },
                  nullptr});
   }
-  // The load cell: the box below the orifice at a drop height h (the stream's fall time and impact).
+  // The load cell, two candidates: the box below the orifice at a drop height h (the stream's fall
+  // time and impact), and the cell's own first-order lag tau (the cell, the box and the weighing
+  // indicator's filter; a 3 Hz filter is tau = 0.05 s), both of the load cell (instrument_models.hpp).
+  const auto load_cell_reading = [](void (*set)(diagnosis::LoadCellModel&, double)) {
+    return [set](const Observation& o, double v) {
+      Observation read = o;
+      diagnosis::LoadCellModel cell;
+      set(cell, std::max(v, 0.0));
+      if (!o.time_s.empty()) read.mass_kg = diagnosis::load_cell_reading_kg(cell, o.time_s, o.mass_kg);
+      return read;
+    };
+  };
   c.push_back({"load_cell", CandidateKind::instrument, "drop height of the stream onto the load cell, m", 0.0,
-               0.2, 0.0, 2.0, nullptr, [](const Observation& o, double h) {
-                 Observation read = o;
-                 diagnosis::LoadCellModel cell;
-                 cell.drop_height_m = std::max(h, 0.0);
-                 if (!o.time_s.empty())
-                   read.mass_kg = diagnosis::load_cell_reading_kg(cell, o.time_s, o.mass_kg);
-                 return read;
-               }});
-  // One wall sensor's gain (a membrane sensor's calibration error), one candidate per sensor; the
-  // diagnosis reports the best of them as pressure_sensor.
+               0.2, 0.0, 2.0, nullptr,
+               load_cell_reading([](diagnosis::LoadCellModel& m, double h) { m.drop_height_m = h; })});
+  c.push_back({"load_cell:lag", CandidateKind::instrument, "time constant of the load cell's response, s",
+               0.0, 0.05, 0.0, 1.0, nullptr,
+               load_cell_reading([](diagnosis::LoadCellModel& m, double tau) { m.time_constant_s = tau; })});
+  // A membrane sensor's errors, one candidate per sensor and kind; the diagnosis reports the best of
+  // them as pressure_sensor. Its gain (a calibration error); its hysteresis, the half-width h of the
+  // play between loading and unloading (an FSR406 reads about 10 % apart on the two branches: h of
+  // 5 % of the load); and its zero drift, in Pa/s over the record (instrument_models.hpp). An FSR406
+  // creeps by under 5 % of its load per decade of time: after the rig's 30 min at rest, 300 Pa creep
+  // by 0.004 Pa/s; the plausible drift, +-1 Pa/s, is the sensor's own noise (2 Pa) over a reduced
+  // discharge, and a faster one is a fault, not a drift.
+  const auto sensor_reading = [](const std::string& sensor,
+                                 void (*set)(diagnosis::PressureSensorModel&, double)) {
+    return [sensor, set](const Observation& o, double v) {
+      Observation read = o;
+      for (std::size_t k = 0; k < o.sensors.size(); ++k)
+        if (o.sensors[k] == sensor) {
+          diagnosis::PressureSensorModel model;
+          set(model, v);
+          read.pressure_Pa[k] =
+              diagnosis::pressure_sensor_reading_Pa(model, o.pressure_time_s, o.pressure_Pa[k]);
+        }
+      return read;
+    };
+  };
   for (const std::string& sensor : wall_sensor_names()) {
     c.push_back({"pressure_sensor:" + sensor, CandidateKind::instrument, "gain of sensor " + sensor, 1.0, 1.2,
-                 0.3, 3.0, nullptr, [sensor](const Observation& o, double gain) {
-                   Observation read = o;
-                   for (std::size_t k = 0; k < o.sensors.size(); ++k)
-                     if (o.sensors[k] == sensor) {
-                       diagnosis::PressureSensorModel model;
-                       model.gain = std::max(gain, 1e-6);
-                       read.pressure_Pa[k] =
-                           diagnosis::pressure_sensor_reading_Pa(model, o.pressure_time_s, o.pressure_Pa[k]);
-                     }
-                   return read;
-                 }});
+                 0.3, 3.0, nullptr, sensor_reading(sensor, [](diagnosis::PressureSensorModel& m, double g) {
+                   m.gain = std::max(g, 1e-6);
+                 })});
+    c.push_back({"pressure_sensor:" + sensor + ":hysteresis", CandidateKind::instrument,
+                 "hysteresis of sensor " + sensor + " (half-width of its play), Pa", 0.0, 5.0, 0.0, 1000.0,
+                 nullptr, sensor_reading(sensor, [](diagnosis::PressureSensorModel& m, double h) {
+                   m.hysteresis_Pa = std::max(h, 0.0);
+                 })});
+    c.push_back({"pressure_sensor:" + sensor + ":drift", CandidateKind::instrument,
+                 "zero drift of sensor " + sensor + ", Pa/s", 0.0, 0.5, -1.0, 1.0, nullptr,
+                 sensor_reading(sensor, [](diagnosis::PressureSensorModel& m, double rate) {
+                   m.drift_Pa_per_s = rate;
+                 })});
   }
   // Re-tuning a bean-on-bean coefficient of the deck: probed `factor` above its value (at `floor`
   // from zero), plausible in [0, high].
@@ -1088,9 +1117,11 @@ int run_conceal(const ConcealOptions& options) {
   std::vector<std::pair<const Candidate*, double>> effects;
   std::string names;  // the catalogue for this deck, in the error of an unknown effect
   for (const auto& c : cat)
-    if (c.name.find(':') == std::string::npos || c.name == "pressure_sensor:A")
+    if (c.name.find(':') == std::string::npos || c.name == "load_cell:lag" ||
+        c.name.rfind("pressure_sensor:A", 0) == 0)
       names +=
-          (names.empty() ? "" : ", ") + (c.name == "pressure_sensor:A" ? "pressure_sensor:A..E" : c.name);
+          (names.empty() ? "" : ", ") +
+          (c.name.rfind("pressure_sensor:A", 0) == 0 ? "pressure_sensor:A..E" + c.name.substr(17) : c.name);
   for (const auto& [name, value] : options.effects) {
     const auto c = std::find_if(cat.begin(), cat.end(), [&](const Candidate& x) { return x.name == name; });
     if (c == cat.end())

@@ -260,7 +260,9 @@ int main(int argc, char** argv) {
           "NAME=VALUE, a catalogue candidate switched on (repeatable): cohesion (liquid bridge volume, "
           "m3), shape (elongation L/W - 1), size_spread (relative sd of the size), rolling_model (mu_r "
           "under the other rolling model), wall_compliance (m/N), "
-          "load_cell (drop height, m), pressure_sensor:C (sensor C's gain), pp_friction, "
+          "load_cell (drop height, m), load_cell:lag (the cell's time constant, s), pressure_sensor:C "
+          "(sensor C's gain), pressure_sensor:C:hysteresis (its play's half-width, Pa), "
+          "pressure_sensor:C:drift (its zero drift, Pa/s), pp_friction, "
           "pp_rolling_friction, density (kg/m3)")
       ->check(CLI::Validator(
           [](std::string& e) -> std::string {

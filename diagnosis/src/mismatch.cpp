@@ -13,6 +13,10 @@ namespace silo::diagnosis {
 
 namespace {
 
+/// The share of the final reading whose first crossing times the onset of the flow: enough above the
+/// load cell's noise (5 % of the reduced case's 0.46 kg is 23 g against 1 g a sample).
+constexpr double onset_share = 0.05;
+
 /// The running maximum of a load cell's profile: a discharge's mass only grows, so its stages are
 /// read off the envelope, not off the noisy samples.
 std::vector<double> envelope(const std::vector<double>& mass_kg) {
@@ -109,6 +113,18 @@ Features features_of(const Observation& o, const std::optional<double>& hopper_f
       const auto rate = f.count({"flow_rate", "steady"}) ? f[{"flow_rate", "steady"}].value : 0.0;
       f[{"discharge_time", "whole"}] = {*t, rate > 0.0 ? mass_noise / rate : 0.0};
     }
+  }
+  // The onset: when the reading first shows onset_share of its final mass, since the gate opened.
+  // The start of the profile holds what its slopes do not: a dead time (the stream's fall onto the
+  // box) against a lag (the cell's response, which starts at once), and the beans held back a few
+  // milliseconds at the opening (capillary bridges: bench/rival-signatures). Its noise: the
+  // reading's over the start-up rate.
+  if (own_windows) {
+    const auto env = envelope(o.mass_kg);
+    const auto t = time_at(o.time_s, env, onset_share * env.back());
+    const auto rate = f.find({"flow_rate", "start-up"});
+    if (t && rate != f.end())
+      f[{"onset", "start-up"}] = {*t, rate->second.value > 0.0 ? mass_noise / rate->second.value : 0.0};
   }
   if (o.mfi) f[{"mfi", "whole"}] = {*o.mfi, o.mfi_sd.value_or(0.0), bool(o.mfi_sd)};
   // A reported sd is the repeats' scatter: the recording's mean carries sd^2 / R of it.
@@ -411,7 +427,13 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
       const double probe = std::max(std::abs(t), 1e-3);
       m.noise_sd = noise * probe / z_of(probe);
     }
-    const double relative = sim_mean != 0.0 ? (feature.value - sim_mean) / std::abs(sim_mean) : 0.0;
+    // Relative to the simulation; where the simulation has nothing there at all (a sensor no bean
+    // reaches, the emptied silo), any reading is infinitely more, and the z alone decides (a sensor
+    // still reading 15 Pa at the end of the discharge, its play's half-width: it is not the beans).
+    const double relative = sim_mean != 0.0 ? (feature.value - sim_mean) / std::abs(sim_mean)
+                            : feature.value != 0.0
+                                ? std::copysign(std::numeric_limits<double>::infinity(), feature.value)
+                                : 0.0;
     m.significant =
         std::abs(m.z) >= options.z_threshold && std::abs(relative) >= options.min_relative_difference;
     std::ostringstream words;
@@ -422,6 +444,12 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
       words << "flow rate " << number(std::abs(relative) * 100.0, 2) << " % "
             << (relative < 0 ? "low" : "high") << " " << where << ": " << number(m.measured)
             << " kg/s measured, " << number(m.simulated) << " simulated" << tail;
+    } else if (m.channel == "onset") {
+      m.unit = "s";
+      words << "the flow starts " << number(std::abs(m.measured - m.simulated) * 1000.0) << " ms "
+            << (m.measured > m.simulated ? "late" : "early") << ": " << number(100.0 * onset_share, 2)
+            << " % of the charge out at " << number(m.measured) << " s measured, " << number(m.simulated)
+            << " simulated" << tail;
     } else if (m.channel == "discharge_time") {
       m.unit = "s";
       words << "discharge time " << number(std::abs(relative) * 100.0, 2) << " % "
@@ -437,9 +465,13 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
     } else {
       m.unit = "Pa";
       const std::string sensor = m.channel.substr(std::string("wall_pressure_").size());
-      words << "sensor " << sensor << " reads " << number(sim_mean != 0.0 ? m.measured / sim_mean : 0.0, 3)
-            << "x the simulation " << where << ": " << number(m.measured, 4) << " Pa measured, "
-            << number(m.simulated, 4) << " simulated" << tail;
+      if (sim_mean != 0.0)
+        words << "sensor " << sensor << " reads " << number(m.measured / sim_mean, 3) << "x the simulation "
+              << where << ": " << number(m.measured, 4) << " Pa measured, " << number(m.simulated, 4)
+              << " simulated" << tail;
+      else
+        words << "sensor " << sensor << " reads " << number(m.measured, 4) << " Pa " << where
+              << ", where no bean of the simulation loads it" << tail;
     }
     m.description = words.str();
     out.push_back(m);

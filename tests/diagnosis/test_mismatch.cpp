@@ -18,6 +18,7 @@ struct Discharge {
   double charge_kg = 7.0;
   double mass_noise_kg = 0.0;  ///< load cell sample noise (sd)
   double pressure_noise_Pa = 0.0;
+  double dead_time_s = 0.0;  ///< the flow starts this late after the gate opened
   std::vector<double> pressure_Pa = {900.0, 1050.0, 600.0, 280.0, 50.0};  ///< A-E, steady
 };
 
@@ -30,7 +31,8 @@ Observation make(const Discharge& d, unsigned seed) {
   const double end_s = d.charge_kg / d.flow_rate_kg_s + 3.0;
   for (double t = 0.0; t <= end_s; t += 0.05) {
     o.time_s.push_back(t);
-    o.mass_kg.push_back(std::min(d.flow_rate_kg_s * t, d.charge_kg) + d.mass_noise_kg * unit(rng));
+    o.mass_kg.push_back(std::min(d.flow_rate_kg_s * std::max(t - d.dead_time_s, 0.0), d.charge_kg) +
+                        d.mass_noise_kg * unit(rng));
   }
   o.sensors = {"A", "B", "C", "D", "E"};
   o.pressure_time_s = o.time_s;
@@ -134,6 +136,62 @@ TEST(LocateMismatches, NamesALowFlowRateInWordsAndNumbers) {
   for (const auto& x : ms)
     if (x.channel.rfind("wall_pressure_", 0) == 0) {
       EXPECT_FALSE(x.significant) << x.description;
+    }
+}
+
+TEST(LocateMismatches, TimesTheOnsetOfTheFlowAndNamesALateStart) {
+  // A flow of 0.4 kg/s has 5 % of its 7 kg out at 0.875 s; started 0.3 s late, at 1.175 s, with the
+  // same rate: only the onset (and the discharge time, which carries the delay) part.
+  Discharge d;
+  d.mass_noise_kg = 0.005;
+  const auto sims = seeds(d, 3, 10);
+  Discharge late = d;
+  late.dead_time_s = 0.3;
+  const auto ms = locate_mismatches(make(late, 77), sims);
+  const Mismatch* onset = find(ms, "onset", "start-up");
+  ASSERT_NE(onset, nullptr);
+  // (The envelope of a noisy reading crosses a little early: 5 g of noise at 0.4 kg/s is 12 ms.)
+  EXPECT_NEAR(onset->measured, 0.875 + 0.3, 0.03);
+  EXPECT_NEAR(onset->simulated, 0.875, 0.03);
+  EXPECT_EQ(onset->unit, "s");
+  EXPECT_TRUE(onset->significant) << onset->description;
+  EXPECT_NE(onset->description.find("the flow starts 2"), std::string::npos) << onset->description;
+  EXPECT_NE(onset->description.find(" ms late: 5 % of the charge out at 1.1"), std::string::npos)
+      << onset->description;
+  const Mismatch* rate = find(ms, "flow_rate", "steady");
+  ASSERT_NE(rate, nullptr);
+  EXPECT_FALSE(rate->significant) << rate->description;
+  // And no onset where the rig started with the simulation.
+  const auto same = locate_mismatches(make(d, 78), sims);
+  ASSERT_NE(find(same, "onset", "start-up"), nullptr);
+  EXPECT_FALSE(find(same, "onset", "start-up")->significant) << find(same, "onset", "start-up")->description;
+}
+
+TEST(LocateMismatches, ASensorThatReadsALoadNoBeanMakesIsLocated) {
+  // Sensor E sits above the bed: the seeds put nothing on it. The rig's E reads 15 Pa (its zero
+  // off, or the play of its hysteresis) under 2 Pa of noise: z is far above 3, and a difference from
+  // nothing is not a small relative one.
+  Discharge d;
+  d.mass_noise_kg = 0.005;
+  d.pressure_Pa[4] = 0.0;
+  const auto sims = seeds(d, 3, 10);
+  Discharge rig = d;
+  rig.pressure_Pa[4] = 15.0;
+  rig.pressure_noise_Pa = 2.0;
+  const auto ms = locate_mismatches(make(rig, 77), sims);
+  const Mismatch* e = find(ms, "wall_pressure_E", "steady");
+  ASSERT_NE(e, nullptr);
+  EXPECT_EQ(e->simulated, 0.0);
+  EXPECT_TRUE(e->significant) << e->description;
+  EXPECT_NE(e->description.find("sensor E reads 15"), std::string::npos) << e->description;
+  EXPECT_NE(e->description.find("where no bean of the simulation loads it"), std::string::npos)
+      << e->description;
+  // Its noise alone, where the seeds put nothing either, is not.
+  Discharge quiet = d;
+  quiet.pressure_noise_Pa = 2.0;
+  for (const auto& m : locate_mismatches(make(quiet, 78), sims))
+    if (m.channel == "wall_pressure_E") {
+      EXPECT_FALSE(m.significant) << m.description;
     }
 }
 

@@ -79,7 +79,8 @@ struct LocateOptions {
   std::vector<std::vector<Observation>> scatter_groups;
 };
 
-/// One located difference. `channel`: flow_rate, discharge_time, wall_pressure_<S>, mfi, jam;
+/// One located difference. `channel`: flow_rate, onset (when 5 % of the final reading is out),
+/// discharge_time, wall_pressure_<S>, mfi, jam;
 /// `window`: start-up, steady, barrel-empty, end, whole.
 struct Mismatch {
   std::string channel;
