@@ -74,10 +74,14 @@ ModelFit fit_linear(const std::string& name, CandidateKind kind,
 /// The candidates other than `named`, plausible and within the noise, whose BIC is within the
 /// margin of its (candidates sorted by BIC).
 std::vector<ModelFit> rivals_of(const ModelFit& named, const std::vector<ModelFit>& candidates,
-                                const SelectionOptions& options) {
+                                double bic_before, const SelectionOptions& options) {
   std::vector<ModelFit> rivals;
+  // A rival could have been named in the named one's place: it beats the baseline by the margin
+  // itself. One that only fits the noise of a channel nothing was located in (a drift of a sensor
+  // no bean loads) comes within the margin of the named one without explaining what was located.
   for (const ModelFit& c : candidates)
-    if (c.name != named.name && c.plausible && c.within_noise && c.bic < named.bic + options.bic_margin)
+    if (c.name != named.name && c.plausible && c.within_noise && c.bic < named.bic + options.bic_margin &&
+        c.bic <= bic_before - options.bic_margin)
       rivals.push_back(c);
   return rivals;
 }
@@ -112,7 +116,7 @@ Explanation decide(double chi2_before, std::size_t n_features, bool significant_
       e.verdict = "missing-physics";
       e.accepted.push_back(c);
       e.chi2_after = c.chi2;
-      e.rivals = rivals_of(c, e.candidates, options);
+      e.rivals = rivals_of(c, e.candidates, e.bic_before, options);
       return e;
     }
   }
@@ -127,7 +131,7 @@ Explanation decide(double chi2_before, std::size_t n_features, bool significant_
       if (recalibration.clear_of_baseline[j]) e.recalibrate.push_back(recalibration.parameters[j]);
     if (e.recalibrate.empty()) e.recalibrate = recalibration.parameters;
     e.chi2_after = recalibration.chi2;
-    e.rivals = rivals_of(recalibration, e.candidates, options);
+    e.rivals = rivals_of(recalibration, e.candidates, e.bic_before, options);
     return e;
   }
   e.verdict = "unexplained";

@@ -122,6 +122,38 @@ TEST(Explain, ACandidateThatMimicsARetuningIsNotNamed) {
   EXPECT_LT(std::abs(e.rivals[0].bic - e.recalibration.bic), SelectionOptions{}.bic_margin);
 }
 
+TEST(Decide, ARivalMustExplainWhatWasLocatedNotOnlyTheNoise) {
+  // density1260's case: the re-tuning of density takes chi2 from 41.1 to 24.0 over 22 features; a
+  // sensor's drift fitted to a channel where nothing was located takes it to 32.9, within the margin
+  // of the re-tuning's BIC but not by the margin below the baseline's: no rival. A cohesion that
+  // fits as well as the re-tuning is one.
+  const auto fit = [](const char* name, CandidateKind kind, double chi2) {
+    ModelFit f;
+    f.name = name;
+    f.kind = kind;
+    f.parameters = {name};
+    f.values = {1.0};
+    f.half_interval = {0.1};
+    f.clear_of_baseline = {true};
+    f.chi2 = chi2;
+    f.bic = bic(chi2, 1, 22);
+    f.plausible = true;
+    f.within_noise = chi2 <= chi_square_quantile(0.99, 21);
+    return f;
+  };
+  const ModelFit retune = fit("density", CandidateKind::recalibration, 24.0);
+  const ModelFit drift = fit("pressure_sensor", CandidateKind::instrument, 32.9);
+  const ModelFit cohesion = fit("cohesion", CandidateKind::physics, 25.0);
+  ASSERT_LT(drift.bic, retune.bic + SelectionOptions{}.bic_margin);  // within the margin of the named
+  const Explanation alone = decide(41.1, 22, true, {drift}, retune);
+  EXPECT_EQ(alone.verdict, "recalibrate");
+  EXPECT_TRUE(alone.rivals.empty());
+  const Explanation both = decide(41.1, 22, true, {drift, cohesion}, retune);
+  EXPECT_EQ(both.verdict, "recalibrate");
+  ASSERT_EQ(both.rivals.size(), 1u);
+  EXPECT_EQ(both.rivals[0].name, "cohesion");
+}
+
 TEST(Explain, AnEffectNoCandidateHasIsUnexplained) {
   World w;
   std::mt19937_64 rng(99);

@@ -27,7 +27,8 @@
 //                       range and its interval clear of zero, and leaves a misfit within the noise;
 //   unexplained         anything else: no cause is named.
 // With a recalibrate or missing-physics verdict go its rivals: the other models, plausible and
-// within the noise, whose BIC is within the margin of the one named. The criterion prefers none of
+// within the noise, that beat the baseline by the margin themselves and whose BIC is within the
+// margin of the one named. The criterion prefers none of
 // them to it, nor it to them, by the margin: the recordings cannot tell them apart (a concealed
 // capillary cohesion and a re-tuned bean-bean friction, which on a reduced case both only slow the
 // flow, are such a pair), and a user is told so rather than left with the one name.
