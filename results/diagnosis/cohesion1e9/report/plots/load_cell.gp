@@ -1,9 +1,9 @@
 set terminal svg size 760,420 dynamic enhanced font 'sans,12' background rgb 'white'
-set output '/work/runs/diag4/cohesion1e9.diag/report/plots/load_cell.svg'
+set output '/work/runs/diag6/cohesion1e9.diag/report/plots/load_cell.svg'
 set datafile separator ','
 set grid
 set key outside right top
-data = '/work/runs/diag4/cohesion1e9.diag/report/plots/load_cell.dat'
+data = '/work/runs/diag6/cohesion1e9.diag/report/plots/load_cell.dat'
 set xlabel 'time since the gate opened, s'
 set ylabel 'discharged mass, kg'
 set key left top
