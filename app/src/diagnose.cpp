@@ -673,10 +673,9 @@ int run_diagnose(const DiagnoseOptions& options) {
     c.mismatches = diagnosis::locate_mismatches(c.measured, c.baseline, locate);
     worth_probing =
         worth_probing || std::any_of(c.mismatches.begin(), c.mismatches.end(), [&](const auto& m) {
-          const double relative =
-              m.simulated != 0.0 ? (m.measured - m.simulated) / std::abs(m.simulated) : 0.0;
           return m.significant || (!judged_by_counts(m) && std::abs(m.t) >= locate.z_threshold &&
-                                   std::abs(relative) >= locate.min_relative_difference);
+                                   std::abs(diagnosis::relative_difference(m.measured, m.simulated)) >=
+                                       locate.min_relative_difference);
         });
   }
 
@@ -1116,12 +1115,14 @@ int run_conceal(const ConcealOptions& options) {
   const std::vector<Candidate> cat = catalogue(params);
   std::vector<std::pair<const Candidate*, double>> effects;
   std::string names;  // the catalogue for this deck, in the error of an unknown effect
-  for (const auto& c : cat)
-    if (c.name.find(':') == std::string::npos || c.name == "load_cell:lag" ||
-        c.name.rfind("pressure_sensor:A", 0) == 0)
-      names +=
-          (names.empty() ? "" : ", ") +
-          (c.name.rfind("pressure_sensor:A", 0) == 0 ? "pressure_sensor:A..E" + c.name.substr(17) : c.name);
+  // Each candidate once, the per-sensor ones by sensor A's standing for all five.
+  const std::string sensor_a = "pressure_sensor:A";
+  for (const auto& c : cat) {
+    const bool of_sensor_a = c.name.rfind(sensor_a, 0) == 0;
+    if (c.name.find(':') == std::string::npos || c.name == "load_cell:lag" || of_sensor_a)
+      names += (names.empty() ? "" : ", ") +
+               (of_sensor_a ? "pressure_sensor:A..E" + c.name.substr(sensor_a.size()) : c.name);
+  }
   for (const auto& [name, value] : options.effects) {
     const auto c = std::find_if(cat.begin(), cat.end(), [&](const Candidate& x) { return x.name == name; });
     if (c == cat.end())

@@ -101,6 +101,7 @@ Features features_of(const Observation& o, const std::optional<double>& hopper_f
     }
   }
   const int repeats = std::max(1, o.repeats);
+  const std::vector<double> env = own_windows ? envelope(o.mass_kg) : std::vector<double>{};
   if (!f.count({"flow_rate", "steady"}) && o.flow_rate_kg_s)
     f[{"flow_rate", "steady"}] = {*o.flow_rate_kg_s, o.flow_rate_sd_kg_s.value_or(0.0),
                                   bool(o.flow_rate_sd_kg_s)};
@@ -108,7 +109,6 @@ Features features_of(const Observation& o, const std::optional<double>& hopper_f
     f[{"discharge_time", "whole"}] = {*o.discharge_time_s, o.discharge_time_sd_s.value_or(0.0),
                                       bool(o.discharge_time_sd_s)};
   } else if (own_windows) {
-    const auto env = envelope(o.mass_kg);
     if (const auto t = time_at(o.time_s, env, 0.99 * env.back())) {
       const auto rate = f.count({"flow_rate", "steady"}) ? f[{"flow_rate", "steady"}].value : 0.0;
       f[{"discharge_time", "whole"}] = {*t, rate > 0.0 ? mass_noise / rate : 0.0};
@@ -120,7 +120,6 @@ Features features_of(const Observation& o, const std::optional<double>& hopper_f
   // milliseconds at the opening (capillary bridges: bench/rival-signatures). Its noise: the
   // reading's over the start-up rate.
   if (own_windows) {
-    const auto env = envelope(o.mass_kg);
     const auto t = time_at(o.time_s, env, onset_share * env.back());
     const auto rate = f.find({"flow_rate", "start-up"});
     if (t && rate != f.end())
@@ -307,6 +306,11 @@ std::optional<Mismatch> no_flow(double rig_share, int repeats, const std::vector
 
 }  // namespace
 
+double relative_difference(double measured, double simulated) {
+  if (simulated != 0.0) return (measured - simulated) / std::abs(simulated);
+  return measured != 0.0 ? std::copysign(std::numeric_limits<double>::infinity(), measured) : 0.0;
+}
+
 std::vector<Mismatch> locate_mismatches(const Observation& measured,
                                         const std::vector<Observation>& simulated,
                                         const LocateOptions& options) {
@@ -427,13 +431,9 @@ std::vector<Mismatch> locate_mismatches(const Observation& measured,
       const double probe = std::max(std::abs(t), 1e-3);
       m.noise_sd = noise * probe / z_of(probe);
     }
-    // Relative to the simulation; where the simulation has nothing there at all (a sensor no bean
-    // reaches, the emptied silo), any reading is infinitely more, and the z alone decides (a sensor
-    // still reading 15 Pa at the end of the discharge, its play's half-width: it is not the beans).
-    const double relative = sim_mean != 0.0 ? (feature.value - sim_mean) / std::abs(sim_mean)
-                            : feature.value != 0.0
-                                ? std::copysign(std::numeric_limits<double>::infinity(), feature.value)
-                                : 0.0;
+    // (A sensor still reading 15 Pa at the end of the discharge, its play's half-width, where no bean
+    // loads it: infinitely more than nothing, so the z alone decides.)
+    const double relative = relative_difference(feature.value, sim_mean);
     m.significant =
         std::abs(m.z) >= options.z_threshold && std::abs(relative) >= options.min_relative_difference;
     std::ostringstream words;

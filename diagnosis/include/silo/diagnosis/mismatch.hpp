@@ -112,6 +112,11 @@ std::vector<DischargeWindow> discharge_windows(const Observation& o,
 /// holds fewer than 3 samples.
 std::optional<double> flow_rate_over(const Observation& o, double begin_s, double end_s);
 
+/// The difference of a measured feature from the simulation's, relative to the simulation's: where
+/// the simulation has nothing there at all (a sensor no bean reaches, the emptied silo), any reading
+/// is infinitely more (signed), and only its z can judge it; 0 where both are 0.
+double relative_difference(double measured, double simulated);
+
 /// Every comparable feature of the recording against the simulation's seeds, significant or not,
 /// the largest |z| first. Channels the recording does not have are not compared; when the rig and
 /// the simulation disagree on the jam, only the jam is compared (a jammed discharge has no rates).
