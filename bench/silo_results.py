@@ -16,9 +16,21 @@ just above a window's lower end on the grid is the one before the window, and is
 import csv
 import json
 import os
+import platform
 
 TIME_TOLERANCE_S = 1e-6
 SENSORS = "ABCDE"
+
+
+def machine():
+    """The machine in words, for a table's header: system, cores, CPU model."""
+    cpu = ""
+    with open("/proc/cpuinfo") as f:
+        for line in f:
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    return f"{platform.system()} {platform.release()} {platform.machine()}, {os.cpu_count()} cores, {cpu}"
 
 
 def read_csv(path):
